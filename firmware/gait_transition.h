@@ -1,0 +1,71 @@
+/* Continuous transitions from gait A to gait B with the same leg count, from any phase.
+ *
+ * The plan fixes, per leg, a schedule of lift-offs in gait cycles counted from the start
+ * (u = 0 at the start phase, unwrapped): the step in progress finishes on A's timing (a
+ * transfer under way is never cut), the next lift-off is A's, then over K steps each lift-off
+ * moves by 1/K of the shortest phase difference to B and each transfer duration moves by 1/K
+ * of the difference of transfer durations; after that the leg follows B exactly. K is chosen
+ * so every support lasts at least half the shorter support of A and B. Transfers therefore
+ * last at least the shorter of A's and B's transfer. gait_transition_t.cycles is the bound
+ * (whole gait cycles after the start) after which every leg follows B.
+ * A gait with duty 1 (stand) has no steps: from stand each leg lifts off at its first B
+ * lift-off; to stand each leg finishes its transfer and stays down. */
+#ifndef GAIT_TRANSITION_H
+#define GAIT_TRANSITION_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "gait.h"
+
+/* One leg's plan: small, so a single-leg node can keep just its own. */
+typedef struct {
+    float start_phase; /* gait phase at the start (u = 0) */
+    float trigger_b;   /* B's trigger of this leg */
+    float duty_b;      /* B's duty of this leg */
+    float lift0;       /* cycles: lift-off of the step in progress at the start (<= 0) */
+    float transfer_a;  /* cycles: A's transfer duration of this leg (0 for a duty-1 gait) */
+    float transfer_b;  /* cycles: B's transfer duration */
+    float shift;       /* cycles: total lift-off shift, in [-0.5, 0.5) */
+    float first_b;     /* cycles: from stand: first lift-off (on B's timing) */
+    uint8_t steps;     /* K: steps over which shift and duration change */
+    uint8_t mode;      /* 0 normal, 1 from a duty-1 gait, 2 to a duty-1 gait */
+} gait_transition_leg_t;
+
+typedef struct {
+    float start_phase; /* gait phase of A at the start */
+    uint8_t leg_count;
+    uint8_t steps;  /* K, common to all legs */
+    uint8_t cycles; /* reported bound: every leg follows B from u >= cycles on */
+    gait_transition_leg_t legs[GAIT_MAX_LEGS];
+} gait_transition_t;
+
+/* Plans the transition from a to b starting at gait phase start_phase. Fails on NULL, bad
+ * gaits (gait_check), different leg counts (GAIT_ERR_MISMATCH) or a non-finite phase. */
+gait_status_t gait_transition_plan(const gait_t *a, const gait_t *b, float start_phase,
+                                   gait_transition_t *out);
+
+/* The same plan for a single leg (what a per-leg node stores); `steps` must be the common K of
+ * gait_transition_steps() so all legs stay coordinated. */
+gait_status_t gait_transition_plan_leg(const gait_t *a, const gait_t *b, uint8_t leg,
+                                       float start_phase, uint8_t steps,
+                                       gait_transition_leg_t *out);
+
+/* K for the pair (a, b): the smallest step count that keeps every support at least half the
+ * shorter support of a and b (1 if nothing needs to move); 0 on bad input. */
+uint8_t gait_transition_steps(const gait_t *a, const gait_t *b);
+
+/* The bound, in whole gait cycles after the start, after which every leg follows B, for a
+ * given K (the transition_t.cycles figure). */
+uint8_t gait_transition_cycles(uint8_t steps);
+
+/* Timing of a planned leg at u cycles after the start (u >= 0, unwrapped; the caller counts
+ * phase wraps). Returns true once the leg follows B (the transition is over for it). A
+ * non-finite or negative u is treated as 0. */
+bool gait_transition_leg_timing(const gait_transition_leg_t *leg, float u, gait_timing_t *out);
+
+/* gait_transition_leg_timing() for leg `leg` of a full plan; an out-of-range leg gives an
+ * always-support timing and true. */
+bool gait_transition_timing(const gait_transition_t *t, uint8_t leg, float u, gait_timing_t *out);
+
+#endif

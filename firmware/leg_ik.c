@@ -15,6 +15,10 @@
  * error this causes is at most this distance. */
 #define LEG_IK_AXIS_EPS 1e-7f
 
+/* Relative rounding margin of the reach tests: a goal within it of the workspace boundary is
+ * treated as on the boundary (moved by at most 1e-6 of its distance, unflagged). */
+#define LEG_IK_REACH_TOL 1e-6f
+
 /* Goals farther than this are first scaled down along their ray (keeps squares finite). */
 #define LEG_IK_FAR_SCALE 1e15f
 
@@ -200,12 +204,16 @@ leg_ik_status_t leg_ik_solve(const leg_geom_t *g, const float foot_body[3], floa
         st |= (n > r_far) ? LEG_IK_CLAMPED_FAR : ((n < r_near) ? LEG_IK_CLAMPED_NEAR : 0u);
     } else if (n > r_far) {
         target = r_far;
-        st |= LEG_IK_CLAMPED_FAR;
+        if (n > r_far * (1.0f + LEG_IK_REACH_TOL)) {
+            st |= LEG_IK_CLAMPED_FAR;
+        }
     } else if (n < t_lo) {
         target = t_lo;
-        st |= LEG_IK_CLAMPED_NEAR;
-        if (cylinder_binds) {
-            st |= LEG_IK_SINGULAR;
+        if (n < t_lo * (1.0f - LEG_IK_REACH_TOL) - 1e-9f) {
+            st |= LEG_IK_CLAMPED_NEAR;
+            if (cylinder_binds) {
+                st |= LEG_IK_SINGULAR;
+            }
         }
     }
     if (target != n && n > 0.0f) {

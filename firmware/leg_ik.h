@@ -20,9 +20,10 @@ typedef uint8_t leg_ik_status_t;
 #define LEG_IK_CLAMPED_NEAR ((leg_ik_status_t)0x02u) /* goal inside the minimum reach: same */
 #define LEG_IK_SINGULAR                                                                            \
     ((leg_ik_status_t)0x04u) /* goal on (or inside the offset cylinder of) the hip Z axis */
-#define LEG_IK_JOINT_LIMIT   ((leg_ik_status_t)0x08u) /* a joint was clamped into its limits */
-#define LEG_IK_INVALID_INPUT ((leg_ik_status_t)0x10u) /* NaN/Inf goal or bad geometry: safe pose   \
-                                                       */
+#define LEG_IK_JOINT_LIMIT ((leg_ik_status_t)0x08u) /* a joint was clamped into its limits */
+#define LEG_IK_INVALID_INPUT                                                                       \
+    ((leg_ik_status_t)0x10u) /* NaN/Inf goal or bad geometry: safe pose                            \
+                              */
 
 /* Knee bend direction: where the knee points relative to the hip-foot line. */
 typedef enum {

@@ -1,76 +1,295 @@
 #include "traj.h"
 
+#include <math.h>
 #include <stddef.h>
 #include <string.h>
 
-/* Placeholder bodies: the interface is fixed, the implementation follows. */
-traj_status_t traj_stance_neutral(traj_stance_t stance, const float hip[3], float side,
-                                  float leg_length, float neutral_out[2], float *height_out)
-{
-    (void)stance;
-    (void)hip;
-    (void)side;
-    (void)leg_length;
-    (void)neutral_out;
-    (void)height_out;
-    return TRAJ_ERR_CONFIG;
-}
+#include "legmath.h"
 
-traj_status_t traj_leg_init(traj_leg_t *st, const traj_leg_config_t *cfg, const traj_cmd_t *cmd)
+/* Largest d/dtau of the step-height bump 16 tau^2 (1 - tau)^2, reached at tau = (3 - sqrt 3)/6. */
+#define TRAJ_BUMP_SLOPE_MAX 3.0792f
+/* Largest |d/dtau| of the cubic Hermite position basis (at tau = 0.5). */
+#define TRAJ_HERMITE_SLOPE_MAX 1.5f
+
+/* Below this yaw angle per step the flow uses its Taylor series (sin x / x loses precision). */
+#define TRAJ_SMALL_ANGLE 1e-3f
+
+static bool traj_finite2(const float p[2])
 {
-    (void)cfg;
-    (void)cmd;
-    if (st != NULL) {
-        memset(st, 0, sizeof *st);
-    }
-    return TRAJ_ERR_CONFIG;
+    return lm_is_finite(p[0]) && lm_is_finite(p[1]);
 }
 
 traj_status_t traj_cmd_check(const traj_cmd_t *cmd)
 {
-    (void)cmd;
-    return TRAJ_ERR_COMMAND;
+    if (cmd == NULL) {
+        return TRAJ_ERR_NULL;
+    }
+    if (!lm_is_finite(cmd->vx) || !lm_is_finite(cmd->vy) || !lm_is_finite(cmd->yaw_rate) ||
+        !lm_is_finite(cmd->body_height) || !lm_is_finite(cmd->step_height)) {
+        return TRAJ_ERR_COMMAND;
+    }
+    if (fabsf(cmd->vx) > 10.0f || fabsf(cmd->vy) > 10.0f || fabsf(cmd->yaw_rate) > 10.0f ||
+        !(cmd->body_height > 0.0f) || cmd->body_height > 10.0f || cmd->step_height < 0.0f ||
+        cmd->step_height > 10.0f) {
+        return TRAJ_ERR_COMMAND;
+    }
+    return TRAJ_OK;
 }
 
-traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const gait_timing_t *tm,
-                          const traj_cmd_t *cmd, float period_s, float dt_s, float foot_out[3])
+static traj_status_t traj_config_check(const traj_leg_config_t *cfg)
 {
-    (void)st;
-    (void)cfg;
-    (void)tm;
-    (void)cmd;
-    (void)period_s;
-    (void)dt_s;
-    if (foot_out != NULL) {
-        foot_out[0] = 0.0f;
-        foot_out[1] = 0.0f;
-        foot_out[2] = 0.0f;
+    if (cfg == NULL) {
+        return TRAJ_ERR_NULL;
     }
-    return TRAJ_ERR_CONFIG;
+    if (!traj_finite2(cfg->neutral) || fabsf(cfg->neutral[0]) > 100.0f ||
+        fabsf(cfg->neutral[1]) > 100.0f || !lm_is_finite(cfg->height_rate_max) ||
+        !(cfg->height_rate_max > 0.0f)) {
+        return TRAJ_ERR_CONFIG;
+    }
+    return TRAJ_OK;
+}
+
+traj_status_t traj_stance_neutral(traj_stance_t stance, const float hip[3], float side,
+                                  float leg_length, float neutral_out[2], float *height_out)
+{
+    if (hip == NULL || neutral_out == NULL || height_out == NULL) {
+        return TRAJ_ERR_NULL;
+    }
+    if (!lm_is_finite(hip[0]) || !lm_is_finite(hip[1]) || !lm_is_finite(hip[2]) ||
+        !lm_is_finite(side) || !lm_is_finite(leg_length) || !(leg_length > 0.0f)) {
+        return TRAJ_ERR_CONFIG;
+    }
+    /* Sideways reach and drop below the hip as fractions of the leg length: the drop is what
+     * distinguishes the upright stances, the reach the sprawling one. */
+    float out_frac;
+    float drop_frac;
+    switch (stance) {
+    case TRAJ_STANCE_PALMATE:
+        out_frac = 0.1f;
+        drop_frac = 0.75f;
+        break;
+    case TRAJ_STANCE_DIGITATE:
+        out_frac = 0.05f;
+        drop_frac = 0.9f;
+        break;
+    case TRAJ_STANCE_SPRAWLING:
+        out_frac = 0.6f;
+        drop_frac = 0.45f;
+        break;
+    default:
+        return TRAJ_ERR_CONFIG;
+    }
+    float s = (side < 0.0f) ? -1.0f : 1.0f;
+    neutral_out[0] = hip[0];
+    neutral_out[1] = hip[1] + s * out_frac * leg_length;
+    *height_out = drop_frac * leg_length - hip[2];
+    return TRAJ_OK;
 }
 
 void traj_ground_flow(const traj_cmd_t *cmd, float dt_s, const float p[2], float out[2])
 {
-    (void)cmd;
-    (void)dt_s;
-    out[0] = p[0];
-    out[1] = p[1];
+    if (cmd == NULL || p == NULL || out == NULL) {
+        return;
+    }
+    float th = cmd->yaw_rate * dt_s;
+    float sn;
+    float cm1; /* cos(th) - 1, computed without cancellation */
+    float sinc;
+    float vers; /* (1 - cos th) / th */
+    if (fabsf(th) < TRAJ_SMALL_ANGLE) {
+        float t2 = th * th;
+        sn = th * (1.0f - t2 / 6.0f);
+        cm1 = -0.5f * t2 * (1.0f - t2 / 12.0f);
+        sinc = 1.0f - t2 / 6.0f;
+        vers = 0.5f * th * (1.0f - t2 / 12.0f);
+    } else {
+        float hs = sinf(0.5f * th);
+        sn = sinf(th);
+        cm1 = -2.0f * hs * hs;
+        sinc = sn / th;
+        vers = -cm1 / th;
+    }
+    /* p(t) = R(-th) p - t [[sinc, vers], [-vers, sinc]] v, written as increments of p. */
+    float x = p[0];
+    float y = p[1];
+    float dx = cm1 * x + sn * y - dt_s * (sinc * cmd->vx + vers * cmd->vy);
+    float dy = -sn * x + cm1 * y - dt_s * (-vers * cmd->vx + sinc * cmd->vy);
+    out[0] = x + dx;
+    out[1] = y + dy;
 }
 
 void traj_landing_point(const traj_leg_config_t *cfg, const traj_cmd_t *cmd, float support_s,
                         float out[2])
 {
-    (void)cmd;
-    (void)support_s;
-    out[0] = cfg->neutral[0];
-    out[1] = cfg->neutral[1];
+    if (cfg == NULL || cmd == NULL || out == NULL) {
+        return;
+    }
+    /* The ground point that passes the neutral foothold half way through the support. */
+    traj_ground_flow(cmd, -0.5f * support_s, cfg->neutral, out);
 }
 
 float traj_transfer_speed_bound(float distance, float end_speed, float h, float transfer_s)
 {
-    (void)distance;
-    (void)end_speed;
-    (void)h;
-    (void)transfer_s;
-    return 0.0f;
+    if (!(transfer_s > 0.0f)) {
+        return INFINITY;
+    }
+    return (TRAJ_HERMITE_SLOPE_MAX * fabsf(distance) + TRAJ_BUMP_SLOPE_MAX * fabsf(h)) /
+               transfer_s +
+           2.0f * fabsf(end_speed);
+}
+
+/* Body-frame velocity of a ground point p: -v - w x p. */
+static void traj_ground_velocity(const traj_cmd_t *cmd, const float p[2], float v_out[2])
+{
+    v_out[0] = -cmd->vx + cmd->yaw_rate * p[1];
+    v_out[1] = -cmd->vy - cmd->yaw_rate * p[0];
+}
+
+traj_status_t traj_leg_init(traj_leg_t *st, const traj_leg_config_t *cfg, const traj_cmd_t *cmd)
+{
+    if (st == NULL) {
+        return TRAJ_ERR_NULL;
+    }
+    memset(st, 0, sizeof *st);
+    traj_status_t s = traj_config_check(cfg);
+    if (s != TRAJ_OK) {
+        return s;
+    }
+    s = traj_cmd_check(cmd);
+    if (s != TRAJ_OK) {
+        return s;
+    }
+    st->cmd = *cmd;
+    st->height = cmd->body_height;
+    st->foot[0] = cfg->neutral[0];
+    st->foot[1] = cfg->neutral[1];
+    st->foot[2] = -cmd->body_height;
+    memcpy(st->lift, st->foot, sizeof st->lift);
+    st->stage = GAIT_STAGE_SUPPORT;
+    st->started = true;
+    return TRAJ_OK;
+}
+
+static bool traj_timing_valid(const gait_timing_t *tm, float period_s, float dt_s)
+{
+    return lm_is_finite(tm->step_phase) && lm_is_finite(tm->duty) && tm->duty > 0.0f &&
+           tm->duty <= 1.0f && lm_is_finite(tm->step_cycles) && tm->step_cycles > 0.0f &&
+           lm_is_finite(tm->progress) && tm->progress >= 0.0f && tm->progress <= 1.0f &&
+           (tm->stage == GAIT_STAGE_SUPPORT || tm->stage == GAIT_STAGE_TRANSFER) &&
+           lm_is_finite(period_s) && period_s > 0.0f && lm_is_finite(dt_s) && dt_s >= 0.0f &&
+           dt_s <= 1.0f;
+}
+
+static void traj_copy_out(const traj_leg_t *st, float foot_out[3])
+{
+    for (int i = 0; i < 3; i++) {
+        foot_out[i] = lm_is_finite(st->foot[i]) ? st->foot[i] : 0.0f;
+    }
+}
+
+/* Foot position in a transfer at progress tau in [0, 1] lasting transfer_s seconds. */
+static void traj_transfer_point(traj_leg_t *st, const traj_leg_config_t *cfg, float tau,
+                                float transfer_s, float support_s)
+{
+    float p1[2];
+    float v1[2];
+    traj_landing_point(cfg, &st->cmd, support_s, p1);
+    traj_ground_velocity(&st->cmd, p1, v1);
+    float t2 = tau * tau;
+    float t3 = t2 * tau;
+    float h00 = 2.0f * t3 - 3.0f * t2 + 1.0f;
+    float h10 = t3 - 2.0f * t2 + tau;
+    float h01 = -2.0f * t3 + 3.0f * t2;
+    float h11 = t3 - t2;
+    /* Cubic Hermite in the body frame: the end velocities are the ground's, so the foot leaves
+     * and meets the ground at rest relative to it. */
+    for (int i = 0; i < 2; i++) {
+        st->foot[i] = h00 * st->lift[i] + h10 * transfer_s * st->lift_vel[i] + h01 * p1[i] +
+                      h11 * transfer_s * v1[i];
+    }
+    float z1 = -st->height;
+    float one_m = 1.0f - tau;
+    float bump = 16.0f * t2 * one_m * one_m;
+    st->foot[2] = st->lift[2] + (z1 - st->lift[2]) * h01 + st->step_height * bump;
+}
+
+traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const gait_timing_t *tm,
+                          const traj_cmd_t *cmd, float period_s, float dt_s, float foot_out[3])
+{
+    if (foot_out == NULL || st == NULL) {
+        return TRAJ_ERR_NULL;
+    }
+    if (cfg == NULL || tm == NULL) {
+        traj_copy_out(st, foot_out);
+        return TRAJ_ERR_NULL;
+    }
+    if (traj_config_check(cfg) != TRAJ_OK) {
+        traj_copy_out(st, foot_out);
+        return TRAJ_ERR_CONFIG;
+    }
+    traj_status_t status = TRAJ_OK;
+    if (!st->started) {
+        traj_status_t s = traj_leg_init(st, cfg, cmd);
+        if (s != TRAJ_OK) {
+            traj_copy_out(st, foot_out);
+            return s;
+        }
+    } else if (traj_cmd_check(cmd) == TRAJ_OK) {
+        st->cmd = *cmd;
+    } else {
+        status = TRAJ_ERR_COMMAND;
+    }
+    if (!traj_timing_valid(tm, period_s, dt_s)) {
+        traj_copy_out(st, foot_out);
+        return TRAJ_ERR_TIMING;
+    }
+
+    /* Body height: rate limited so the support feet never jump. */
+    float max_dh = cfg->height_rate_max * dt_s;
+    float dh = st->cmd.body_height - st->height;
+    st->height += (dh > max_dh) ? max_dh : ((dh < -max_dh) ? -max_dh : dh);
+
+    float step_s = tm->step_cycles * period_s;
+    float transfer_s = (1.0f - tm->duty) * step_s;
+    float support_s = tm->duty * step_s;
+
+    if (tm->stage == GAIT_STAGE_SUPPORT) {
+        float xy[2];
+        if (st->stage == GAIT_STAGE_TRANSFER) {
+            /* Touched down since the last tick: on the landing point, carried along by the
+             * ground for the part of the support already elapsed. */
+            float p1[2];
+            traj_landing_point(cfg, &st->cmd, support_s, p1);
+            traj_ground_flow(&st->cmd, tm->progress * support_s, p1, xy);
+        } else {
+            traj_ground_flow(&st->cmd, dt_s, st->foot, xy);
+        }
+        st->foot[0] = xy[0];
+        st->foot[1] = xy[1];
+        st->foot[2] = -st->height;
+    } else {
+        if (st->stage == GAIT_STAGE_SUPPORT) {
+            /* Lift-off since the last tick: where the support foot was at that instant. */
+            float before = dt_s - tm->progress * transfer_s;
+            float xy[2];
+            traj_ground_flow(&st->cmd, (before > 0.0f) ? before : 0.0f, st->foot, xy);
+            st->lift[0] = xy[0];
+            st->lift[1] = xy[1];
+            st->lift[2] = -st->height;
+            traj_ground_velocity(&st->cmd, xy, st->lift_vel);
+            st->step_height = st->cmd.step_height;
+            /* Entered late (start-up inside a transfer, a clock jump): finish from here. */
+            st->progress0 = (tm->progress * transfer_s > dt_s) ? tm->progress : 0.0f;
+            if (st->progress0 > 0.0f) {
+                memcpy(st->lift, st->foot, sizeof st->lift);
+            }
+        }
+        float span = 1.0f - st->progress0;
+        float tau = (span > 0.0f) ? (tm->progress - st->progress0) / span : 1.0f;
+        tau = (tau < 0.0f) ? 0.0f : ((tau > 1.0f) ? 1.0f : tau);
+        traj_transfer_point(st, cfg, tau, transfer_s * span, support_s);
+    }
+    st->stage = tm->stage;
+    traj_copy_out(st, foot_out);
+    return status;
 }

@@ -22,6 +22,46 @@
 /* Goals farther than this are first scaled down along their ray (keeps squares finite). */
 #define LEG_IK_FAR_SCALE 1e15f
 
+/* atan2 for the solver: a polynomial for atan on [0, 1] (odd, degree 17, least-squares fit
+ * reweighted towards minimax; 6e-9 rad in exact arithmetic, about 1e-7 rad in float) and the
+ * usual octant folding. Several times faster than the C library's atan2f here and on a
+ * Cortex-M4F, at an accuracy far inside the 10 um budget (1e-7 rad at 1 m is 0.1 um).
+ * Inputs are finite; (0, 0) gives 0. */
+static float leg_atan2f(float y, float x)
+{
+    float ax = fabsf(x);
+    float ay = fabsf(y);
+    float hi = (ax > ay) ? ax : ay;
+    float lo = (ax > ay) ? ay : ax;
+    if (!(hi > 0.0f)) {
+        return 0.0f;
+    }
+    float a = lo / hi;
+    float t = a * a;
+    float p = 2.456723370e-03f;
+    p = p * t - 1.440136014e-02f;
+    p = p * t + 3.978124319e-02f;
+    p = p * t - 7.234861015e-02f;
+    p = p * t + 1.049894925e-01f;
+    p = p * t - 1.416123065e-01f;
+    p = p * t + 1.998590711e-01f;
+    p = p * t - 3.333259707e-01f;
+    p = p * t + 9.999998864e-01f;
+    float r = p * a;
+    if (ay > ax) {
+        r = 1.57079633f - r;
+    }
+    if (x < 0.0f) {
+        r = 3.14159265f - r;
+    }
+    return (y < 0.0f) ? -r : r;
+}
+
+static bool leg_finite(float x)
+{
+    return isfinite(x) != 0;
+}
+
 void leg_geom_default(leg_geom_t *g)
 {
     if (g == NULL) {
@@ -48,15 +88,15 @@ leg_ik_status_t leg_geom_check(const leg_geom_t *g)
         return LEG_IK_INVALID_INPUT;
     }
     for (int i = 0; i < 3; i++) {
-        if (!lm_is_finite(g->hip[i]) || fabsf(g->hip[i]) > 100.0f) {
+        if (!leg_finite(g->hip[i]) || fabsf(g->hip[i]) > 100.0f) {
             return LEG_IK_INVALID_INPUT;
         }
-        if (!lm_is_finite(g->q_min[i]) || !lm_is_finite(g->q_max[i]) || g->q_min[i] > g->q_max[i] ||
+        if (!leg_finite(g->q_min[i]) || !leg_finite(g->q_max[i]) || g->q_min[i] > g->q_max[i] ||
             g->q_min[i] < -LEG_PI - 1e-6f || g->q_max[i] > LEG_PI + 1e-6f) {
             return LEG_IK_INVALID_INPUT;
         }
     }
-    if (!lm_is_finite(g->thigh) || !lm_is_finite(g->calf) || !lm_is_finite(g->abd_offset) ||
+    if (!leg_finite(g->thigh) || !leg_finite(g->calf) || !leg_finite(g->abd_offset) ||
         !(g->thigh > 0.0f) || !(g->calf > 0.0f) || g->thigh > 10.0f || g->calf > 10.0f ||
         fabsf(g->abd_offset) > 10.0f) {
         return LEG_IK_INVALID_INPUT;
@@ -65,12 +105,6 @@ leg_ik_status_t leg_geom_check(const leg_geom_t *g)
         return LEG_IK_INVALID_INPUT;
     }
     return LEG_IK_OK;
-}
-
-/* Wraps an angle into [-pi, pi). */
-static float leg_wrap_pi(float a)
-{
-    return 2.0f * LEG_PI * lm_wrap_half(a / (2.0f * LEG_PI));
 }
 
 /* Clamps q into the limits; true when any joint moved. */
@@ -121,21 +155,32 @@ static void leg_solve_branch(const leg_geom_t *g, const float h[3], float q2, fl
      * zero offset this is the lecture's atan2(gx, -gy). */
     float cross = d * h[1] - vy * h[0];
     float dot = d * h[0] + vy * h[1];
-    q[0] = (fabsf(cross) + fabsf(dot) > 0.0f) ? atan2f(cross, dot) : 0.0f;
+    q[0] = (fabsf(cross) + fabsf(dot) > 0.0f) ? leg_atan2f(cross, dot) : 0.0f;
 
     /* Step 3: knee from the triangle thigh, calf, hip-goal distance. The half-angle form of the
-     * law of cosines keeps full precision near full extension and near full fold, where acos
-     * loses it. */
+     * law of cosines, tan(k/2) = a/b with a^2 = rmax^2 - r^2 and b^2 = r^2 - rmin^2, keeps full
+     * precision near full extension and full fold, where acos loses it; it also gives sin k
+     * and cos k without further trigonometry (a^2 + b^2 = 4 thigh calf). */
     float r = sqrtf(q2 + h[2] * h[2]);
     r = (r > rmax) ? rmax : ((r < rmin) ? rmin : r);
-    float knee = 2.0f * atan2f(sqrtf((rmax - r) * (rmax + r)), sqrtf((r - rmin) * (r + rmin)));
+    float a = sqrtf((rmax - r) * (rmax + r));
+    float b = sqrtf((r - rmin) * (r + rmin));
+    float knee = 2.0f * leg_atan2f(a, b);
+    float inv4 = 1.0f / (4.0f * lt * lc);
+    float sin_k = 2.0f * a * b * inv4 * (float)g->knee_dir;
+    float cos_k = (b * b - a * a) * inv4;
     knee *= (float)g->knee_dir;
 
-    /* Step 4: hip X = angle of the goal in the leg plane minus the thigh-to-goal angle of the
-     * triangle (the lecture's law of sines, in atan2 form so it never leaves [-1, 1]). */
-    float alpha = atan2f(lc * sinf(knee), lt + lc * cosf(knee));
-    float beta = atan2f(-h[2], -vy);
-    q[1] = leg_wrap_pi(beta - alpha);
+    /* Step 4: hip X = angle of the goal in the leg plane (from straight down towards -z')
+     * minus the angle between thigh and hip-goal line (the lecture's law of sines), taken as
+     * one angle difference: atan2 of the cross and dot products of the two directions. */
+    float ux = -vy;
+    float uy = -h[2];
+    float wx = lt + lc * cos_k;
+    float wy = lc * sin_k;
+    float cr = uy * wx - ux * wy;
+    float dt = ux * wx + uy * wy;
+    q[1] = (fabsf(cr) + fabsf(dt) > 0.0f) ? leg_atan2f(cr, dt) : 0.0f;
     q[2] = knee;
 }
 
@@ -150,7 +195,7 @@ leg_ik_status_t leg_ik_solve(const leg_geom_t *g, const float foot_body[3], floa
     float p[3];
     float pmax = 0.0f;
     for (int i = 0; i < 3; i++) {
-        if (!lm_is_finite(foot_body[i])) {
+        if (!leg_finite(foot_body[i])) {
             return leg_safe_pose(g, q_out);
         }
         p[i] = foot_body[i];
@@ -287,7 +332,7 @@ static leg_ik_status_t leg_fk_common(const leg_geom_t *g, const float q[3], floa
         out[2] = 0.0f;
         return LEG_IK_INVALID_INPUT;
     }
-    if (q == NULL || !lm_is_finite(q[0]) || !lm_is_finite(q[1]) || !lm_is_finite(q[2])) {
+    if (q == NULL || !leg_finite(q[0]) || !leg_finite(q[1]) || !leg_finite(q[2])) {
         out[0] = g->hip[0];
         out[1] = g->hip[1];
         out[2] = g->hip[2];

@@ -142,7 +142,9 @@ gait_status_t gait_lookup(gait_id_t id, uint8_t leg_count, int8_t waves, gait_t 
     memset(&g, 0, sizeof g);
     g.id = id;
     g.leg_count = leg_count;
-    g.waves = generated ? waves : 0;
+    if (generated) {
+        g.waves = waves;
+    }
     g.period_s = row->period_s;
     for (uint8_t i = 0; i < leg_count; i++) {
         g.legs[i].duty = row->duty;

@@ -191,7 +191,7 @@ static void traj_copy_out(const traj_leg_t *st, float foot_out[3])
 static void traj_transfer_point(traj_leg_t *st, const traj_leg_config_t *cfg, float tau,
                                 float transfer_s, float support_s)
 {
-    float p1[2];
+    float p1[2] = {0.0f, 0.0f};
     float v1[2];
     traj_landing_point(cfg, &st->cmd, support_s, p1);
     traj_ground_velocity(&st->cmd, p1, v1);
@@ -254,11 +254,11 @@ traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const ga
     float support_s = tm->duty * step_s;
 
     if (tm->stage == GAIT_STAGE_SUPPORT) {
-        float xy[2];
+        float xy[2] = {st->foot[0], st->foot[1]};
         if (st->stage == GAIT_STAGE_TRANSFER) {
             /* Touched down since the last tick: on the landing point, carried along by the
              * ground for the part of the support already elapsed. */
-            float p1[2];
+            float p1[2] = {0.0f, 0.0f};
             traj_landing_point(cfg, &st->cmd, support_s, p1);
             traj_ground_flow(&st->cmd, tm->progress * support_s, p1, xy);
         } else {
@@ -271,7 +271,7 @@ traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const ga
         if (st->stage == GAIT_STAGE_SUPPORT) {
             /* Lift-off since the last tick: where the support foot was at that instant. */
             float before = dt_s - tm->progress * transfer_s;
-            float xy[2];
+            float xy[2] = {st->foot[0], st->foot[1]};
             traj_ground_flow(&st->cmd, (before > 0.0f) ? before : 0.0f, st->foot, xy);
             st->lift[0] = xy[0];
             st->lift[1] = xy[1];

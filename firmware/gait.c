@@ -297,3 +297,56 @@ uint8_t gait_support_count(const gait_t *g, float phase)
     }
     return n;
 }
+
+float gait_froude(float speed, float leg_length)
+{
+    if (!lm_is_finite(speed) || !lm_is_finite(leg_length) || !(leg_length > 0.0f)) {
+        return 0.0f;
+    }
+    float fr = speed * speed / (9.80665f * leg_length);
+    return lm_is_finite(fr) ? fr : 0.0f;
+}
+
+/* Picks `fast` above `threshold`, `slow` below, keeping `current` within 10 % of it. */
+static gait_id_t gait_pick(float fr, float threshold, gait_id_t slow, gait_id_t fast,
+                           gait_id_t current)
+{
+    if (current == fast && fr > 0.9f * threshold) {
+        return fast;
+    }
+    if (current == slow && fr < 1.1f * threshold) {
+        return slow;
+    }
+    return (fr >= threshold) ? fast : slow;
+}
+
+gait_id_t gait_choose_by_froude(uint8_t leg_count, float fr, gait_id_t current)
+{
+    if (!lm_is_finite(fr) || fr < 0.0f) {
+        return GAIT_STAND;
+    }
+    switch (leg_count) {
+    case 2u:
+        return gait_pick(fr, 0.5f, GAIT_BIPED_WALK, GAIT_BIPED_RUN, current);
+    case 4u: {
+        /* Two switch points: decide the walk/trot boundary first, then trot/gallop. */
+        gait_id_t low = gait_pick(fr, 0.5f, GAIT_WALK, GAIT_TROT,
+                                  (current == GAIT_TRANSVERSE_GALLOP) ? GAIT_TROT : current);
+        if (low == GAIT_WALK) {
+            return GAIT_WALK;
+        }
+        return gait_pick(fr, 2.5f, GAIT_TROT, GAIT_TRANSVERSE_GALLOP,
+                         (current == GAIT_WALK) ? GAIT_TROT : current);
+    }
+    case 6u:
+        return gait_pick(fr, 0.5f, GAIT_HEXAPOD_WAVE, GAIT_TRIPOD, current);
+    case 8u:
+        return gait_pick(fr, 0.5f, GAIT_OCTOPOD_WAVE, GAIT_QUADRAPOD, current);
+    default:
+        break;
+    }
+    if (leg_count >= 10u && leg_count <= GAIT_MAX_LEGS && (leg_count % 2u) == 0u) {
+        return GAIT_CENTIPEDE;
+    }
+    return GAIT_STAND;
+}

@@ -136,4 +136,16 @@ void gait_leg_timing(gait_leg_t leg, float phase, gait_timing_t *out);
 /* Number of legs of g in support at gait phase `phase`. */
 uint8_t gait_support_count(const gait_t *g, float phase);
 
+/* Froude number v^2 / (g h) of a body speed (m/s) for a leg length h (m), the classic
+ * predictor of gait changes (spec section 3). 0 for non-finite input or h <= 0. */
+float gait_froude(float speed, float leg_length);
+
+/* The library gait for `leg_count` legs at Froude number `fr`, with 10 % hysteresis around
+ * each switch point relative to `current` so a speed near one does not flip gaits:
+ * quadruped walk -> trot at 0.5 -> transverse gallop at 2.5 (Alexander: walk-run near 0.5,
+ * trot-gallop near 2-3); biped walk -> run, hexapod wave -> tripod, octopod wave ->
+ * quadrapod at 0.5; other even counts >= 10: centipede. Never returns stand (turning on the
+ * spot needs steps too); GAIT_STAND for a leg count without a library gait or a bad fr. */
+gait_id_t gait_choose_by_froude(uint8_t leg_count, float fr, gait_id_t current);
+
 #endif

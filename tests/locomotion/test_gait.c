@@ -308,6 +308,32 @@ static void support_count_matches_duty(void **state)
     }
 }
 
+static void gait_choice_by_froude(void **state)
+{
+    (void)state;
+    /* Fr = v^2 / (g h): 1 m/s on a 0.5 m leg is about 0.204. */
+    assert_float_equal(gait_froude(1.0f, 0.5f), 1.0f / (9.80665f * 0.5f), 1e-6f);
+    assert_float_equal(gait_froude(1.0f, 0.0f), 0.0f, 0.0f);
+    assert_float_equal(gait_froude(NAN, 0.5f), 0.0f, 0.0f);
+    assert_int_equal(gait_choose_by_froude(4, 0.2f, GAIT_WALK), GAIT_WALK);
+    assert_int_equal(gait_choose_by_froude(4, 0.6f, GAIT_WALK), GAIT_TROT);
+    assert_int_equal(gait_choose_by_froude(4, 3.0f, GAIT_TROT), GAIT_TRANSVERSE_GALLOP);
+    assert_int_equal(gait_choose_by_froude(4, 3.0f, GAIT_WALK), GAIT_TRANSVERSE_GALLOP);
+    /* Hysteresis: near a switch point the current gait stays. */
+    assert_int_equal(gait_choose_by_froude(4, 0.52f, GAIT_WALK), GAIT_WALK);
+    assert_int_equal(gait_choose_by_froude(4, 0.48f, GAIT_TROT), GAIT_TROT);
+    assert_int_equal(gait_choose_by_froude(4, 2.4f, GAIT_TRANSVERSE_GALLOP),
+                     GAIT_TRANSVERSE_GALLOP);
+    assert_int_equal(gait_choose_by_froude(4, 2.0f, GAIT_TRANSVERSE_GALLOP), GAIT_TROT);
+    assert_int_equal(gait_choose_by_froude(4, 0.3f, GAIT_TRANSVERSE_GALLOP), GAIT_WALK);
+    assert_int_equal(gait_choose_by_froude(2, 0.7f, GAIT_BIPED_WALK), GAIT_BIPED_RUN);
+    assert_int_equal(gait_choose_by_froude(6, 0.1f, GAIT_TRIPOD), GAIT_HEXAPOD_WAVE);
+    assert_int_equal(gait_choose_by_froude(8, 0.9f, GAIT_STAND), GAIT_QUADRAPOD);
+    assert_int_equal(gait_choose_by_froude(20, 0.9f, GAIT_STAND), GAIT_CENTIPEDE);
+    assert_int_equal(gait_choose_by_froude(3, 0.9f, GAIT_STAND), GAIT_STAND);
+    assert_int_equal(gait_choose_by_froude(4, NAN, GAIT_WALK), GAIT_STAND);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -317,6 +343,7 @@ int main(void)
         cmocka_unit_test(lookup_errors_change_nothing),
         cmocka_unit_test(step_phase_and_stage),
         cmocka_unit_test(support_count_matches_duty),
+        cmocka_unit_test(gait_choice_by_froude),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

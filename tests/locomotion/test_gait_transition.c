@@ -124,7 +124,7 @@ static void run_transition(const gait_t *a, const gait_t *b, float phi0, tr_stat
     traj_leg_t leg[GAIT_MAX_LEGS];
     for (uint8_t i = 0; i < a->leg_count; i++) {
         uint8_t half = (uint8_t)(a->leg_count / 2u);
-        uint8_t side_idx = (uint8_t)((a->leg_count >= 2u) ? i % half : 0u);
+        uint8_t side_idx = (uint8_t)((a->leg_count >= 2u) ? (unsigned)i % (unsigned)half : 0u);
         float side = (i < half) ? 1.0f : -1.0f;
         cfg[i].neutral[0] = -0.3f + 0.6f * (float)side_idx / (float)((half > 1u) ? half - 1u : 1u);
         cfg[i].neutral[1] = 0.18f * side;

@@ -184,33 +184,10 @@ static void leg_solve_branch(const leg_geom_t *g, const float h[3], float q2, fl
     q[2] = knee;
 }
 
-leg_ik_status_t leg_ik_solve(const leg_geom_t *g, const float foot_body[3], float q_out[3])
+/* Moves a goal h (hip space) that lies outside the workspace onto the nearest reachable
+ * distance along its ray, and returns the flags that says so. */
+static leg_ik_status_t leg_reach_clamp(const leg_geom_t *g, float h[3])
 {
-    if (q_out == NULL) {
-        return LEG_IK_INVALID_INPUT;
-    }
-    if (foot_body == NULL || leg_geom_check(g) != LEG_IK_OK) {
-        return leg_safe_pose(g, q_out);
-    }
-    float p[3];
-    float pmax = 0.0f;
-    for (int i = 0; i < 3; i++) {
-        if (!leg_finite(foot_body[i])) {
-            return leg_safe_pose(g, q_out);
-        }
-        p[i] = foot_body[i];
-        pmax = fmaxf(pmax, fabsf(p[i]));
-    }
-    if (pmax > LEG_IK_FAR_SCALE) {
-        /* Far beyond any leg: only the direction matters; keep its squares finite. */
-        for (int i = 0; i < 3; i++) {
-            p[i] = p[i] / pmax * LEG_IK_FAR_SCALE;
-        }
-    }
-
-    /* Steps 1 and 2: goal relative to the unrotated hip, in hip space. */
-    float h[3] = {p[1] - g->hip[1], p[2] - g->hip[2], p[0] - g->hip[0]};
-
     leg_ik_status_t st = LEG_IK_OK;
     const float d = g->abd_offset;
     const float rmax = g->thigh + g->calf;
@@ -245,7 +222,7 @@ leg_ik_status_t leg_ik_solve(const leg_geom_t *g, const float foot_body[3], floa
     if (t_lo > r_far) {
         /* The ray misses the workspace (it runs inside the offset cylinder). */
         st |= LEG_IK_SINGULAR;
-        target = fminf(fmaxf(n, r_near), r_far);
+        target = (n > r_far) ? r_far : ((n < r_near) ? r_near : n);
         st |= (n > r_far) ? LEG_IK_CLAMPED_FAR : ((n < r_near) ? LEG_IK_CLAMPED_NEAR : 0u);
     } else if (n > r_far) {
         target = r_far;
@@ -266,6 +243,49 @@ leg_ik_status_t leg_ik_solve(const leg_geom_t *g, const float foot_body[3], floa
         h[0] *= s;
         h[1] *= s;
         h[2] *= s;
+    }
+
+    return st;
+}
+
+leg_ik_status_t leg_ik_solve(const leg_geom_t *g, const float foot_body[3], float q_out[3])
+{
+    if (q_out == NULL) {
+        return LEG_IK_INVALID_INPUT;
+    }
+    if (foot_body == NULL || leg_geom_check(g) != LEG_IK_OK) {
+        return leg_safe_pose(g, q_out);
+    }
+    float p[3];
+    float pmax = 0.0f;
+    for (int i = 0; i < 3; i++) {
+        if (!leg_finite(foot_body[i])) {
+            return leg_safe_pose(g, q_out);
+        }
+        p[i] = foot_body[i];
+        float a = fabsf(p[i]);
+        pmax = (a > pmax) ? a : pmax;
+    }
+    if (pmax > LEG_IK_FAR_SCALE) {
+        /* Far beyond any leg: only the direction matters; keep its squares finite. */
+        for (int i = 0; i < 3; i++) {
+            p[i] = p[i] / pmax * LEG_IK_FAR_SCALE;
+        }
+    }
+
+    /* Steps 1 and 2: goal relative to the unrotated hip, in hip space. */
+    float h[3] = {p[1] - g->hip[1], p[2] - g->hip[2], p[0] - g->hip[0]};
+
+    const float d = g->abd_offset;
+    const float rmax = g->thigh + g->calf;
+    const float rmin = fabsf(g->thigh - g->calf);
+    leg_ik_status_t st = LEG_IK_OK;
+    /* Inside the shell and outside the offset cylinder needs no clamping: tested on squares,
+     * which spares the common case two square roots and a division. */
+    float rxy2 = h[0] * h[0] + h[1] * h[1];
+    float n2 = rxy2 + h[2] * h[2];
+    if (!(n2 > 0.0f && n2 >= rmin * rmin + d * d && n2 <= rmax * rmax + d * d && rxy2 >= d * d)) {
+        st = leg_reach_clamp(g, h);
     }
 
     float q2 = h[0] * h[0] + h[1] * h[1] - d * d;

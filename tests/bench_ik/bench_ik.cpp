@@ -83,7 +83,7 @@ int main()
     KDL::ChainFkSolverPos_recursive fk(chain);
 
     // Reachable targets: feet of random joint angles inside the limits.
-    const int n_targets = 4000;
+    const int n_targets = 2000;
     Rng rng{0xbe4c0001ull};
     std::vector<KDL::Vector> targets;
     std::vector<float> targets_f;
@@ -103,8 +103,8 @@ int main()
         targets_f.insert(targets_f.end(), p, p + 3);
     }
 
-    // The machine may be shared: the solvers are timed alternately in rounds, and each one's
-    // best round (least disturbed) and median round are reported.
+    // The machine may be shared: the solvers are timed alternately in rounds over the same
+    // targets, and each one's best round (least disturbed) and median round are reported.
     Eigen::Matrix<double, 6, 1> weights;
     weights << 1.0, 1.0, 1.0, 0.0, 0.0, 0.0; // position only: orientation weights 0
     const double eps_list[2] = {1e-5, 1e-9}; // KDL's default tolerance, and a tight one
@@ -116,8 +116,7 @@ int main()
     seed(1) = -0.6;
     seed(2) = 1.2;
 
-    const int rounds = 15;
-    const int kdl_block = 200;
+    const int rounds = 9;
     std::vector<double> t_ours;
     std::vector<double> t_kdl[2];
     std::vector<float> q_ours(3 * n_targets);
@@ -134,12 +133,11 @@ int main()
         }
         t_ours.push_back((now_ns() - t0) / (static_cast<double>(reps) * n_targets));
         for (int e = 0; e < 2; e++) {
-            int first = (r * kdl_block) % n_targets;
             double t1 = now_ns();
-            for (int i = first; i < first + kdl_block; i++) {
+            for (int i = 0; i < n_targets; i++) {
                 (void)lma[e]->CartToJnt(seed, KDL::Frame(targets[i]), q);
             }
-            t_kdl[e].push_back((now_ns() - t1) / kdl_block);
+            t_kdl[e].push_back((now_ns() - t1) / n_targets);
             sink = sink + static_cast<float>(q(0));
         }
     }

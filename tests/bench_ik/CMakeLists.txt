@@ -1,7 +1,8 @@
 # IK benchmark against Orocos KDL's ChainIkSolverPos_LMA on the same 3-DOF chain and the same
 # targets (label bench: prints figures, never fails on one). The only C++ in the project:
-# KDL is a C++ library, so the language is enabled here and nowhere else.
-if(CMAKE_CROSSCOMPILING)
+# KDL is a C++ library, so the language is enabled here and nowhere else. Not built for the
+# boards, nor in the fuzz build (clang-instrumented C would need an instrumented C++ link).
+if(CMAKE_CROSSCOMPILING OR LEG_FUZZ)
   return()
 endif()
 find_package(orocos_kdl QUIET)

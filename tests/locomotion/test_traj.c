@@ -12,6 +12,7 @@
 
 #include "gait.h"
 #include "traj.h"
+#include "loco_test_util.h"
 
 #define SLIP_MAX_M 1e-4
 
@@ -301,6 +302,76 @@ static void stances_are_footholds(void **state)
                      TRAJ_ERR_CONFIG);
 }
 
+/* Any mix of good and bad commands, timings and time steps: the foot target is always
+ * finite, and bounded once the garbage stops (no state is poisoned). */
+static void garbage_never_poisons_the_state(void **state)
+{
+    (void)state;
+    static const float bad[] = {NAN, INFINITY, -INFINITY, 1e30f, -1e30f, -1.0f, 0.0f, 2.0f};
+    const unsigned nb = (unsigned)(sizeof bad / sizeof bad[0]);
+    loco_rng_t r = {0x7a3e0001ull};
+    traj_leg_t st;
+    traj_cmd_t good = cmd_cases[3].cmd;
+    assert_int_equal(traj_leg_init(&st, &cfg_lf, &good), TRAJ_OK);
+    const unsigned n = 200000u / (unsigned)LEG_TEST_SCALE;
+    float phase = 0.0f;
+    for (unsigned k = 0; k < n; k++) {
+        traj_cmd_t cmd = good;
+        gait_timing_t tm;
+        phase += 0.002f;
+        gait_leg_t leg = {0.1f, 0.6f};
+        gait_leg_timing(leg, phase, &tm);
+        float dt = 0.002f;
+        float period = 1.0f;
+        uint64_t pick = loco_rng_next(&r);
+        if (k < n / 2u && (pick & 7u) == 0u) {
+            float v = bad[(pick >> 8) % nb];
+            switch ((pick >> 16) % 9u) {
+            case 0:
+                cmd.vx = v;
+                break;
+            case 1:
+                cmd.yaw_rate = v;
+                break;
+            case 2:
+                cmd.body_height = v;
+                break;
+            case 3:
+                cmd.step_height = v;
+                break;
+            case 4:
+                tm.step_phase = v;
+                break;
+            case 5:
+                tm.duty = v;
+                break;
+            case 6:
+                tm.progress = v;
+                break;
+            case 7:
+                dt = v;
+                break;
+            default:
+                period = v;
+                break;
+            }
+        }
+        float foot[3];
+        (void)traj_update(&st, &cfg_lf, &tm, &cmd, period, dt, foot);
+        for (int i = 0; i < 3; i++) {
+            if (!isfinite(foot[i])) {
+                fail_msg("step %u: foot[%d] not finite", k, i);
+            }
+        }
+        if (k > n / 2u + 2000u) {
+            /* back on good input for > 2 cycles: feet near their strokes again */
+            assert_true(fabsf(foot[0] - cfg_lf.neutral[0]) < 0.5f);
+            assert_true(fabsf(foot[1] - cfg_lf.neutral[1]) < 0.5f);
+            assert_true(foot[2] > -0.31f && foot[2] < -0.2f);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -310,6 +381,7 @@ int main(void)
         cmocka_unit_test(bad_input_is_refused),
         cmocka_unit_test(body_height_is_rate_limited),
         cmocka_unit_test(stances_are_footholds),
+        cmocka_unit_test(garbage_never_poisons_the_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -11,6 +11,9 @@
 /* Largest |d/dtau| of the cubic Hermite position basis (at tau = 0.5). */
 #define TRAJ_HERMITE_SLOPE_MAX 1.5f
 
+/* A transfer entered more than two ticks plus this late counts as entered late. */
+#define TRAJ_LATE_MARGIN_S 1e-4f
+
 /* Below this yaw angle per step the flow uses its Taylor series (sin x / x loses precision). */
 #define TRAJ_SMALL_ANGLE 1e-3f
 
@@ -255,7 +258,7 @@ traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const ga
 
     if (tm->stage == GAIT_STAGE_SUPPORT) {
         float xy[2] = {st->foot[0], st->foot[1]};
-        if (st->stage == GAIT_STAGE_TRANSFER) {
+        if (st->stage == GAIT_STAGE_TRANSFER && !st->hold) {
             /* Touched down since the last tick: on the landing point, carried along by the
              * ground for the part of the support already elapsed. */
             float p1[2] = {0.0f, 0.0f};
@@ -267,10 +270,15 @@ traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const ga
         st->foot[0] = xy[0];
         st->foot[1] = xy[1];
         st->foot[2] = -st->height;
+        st->hold = false;
     } else {
         if (st->stage == GAIT_STAGE_SUPPORT) {
-            /* Lift-off since the last tick: where the support foot was at that instant. */
-            float before = dt_s - tm->progress * transfer_s;
+            /* Lift-off since the last tick: where the support foot was at that instant. A
+             * transfer already well under way (start-up, a clock jump) is skipped instead of
+             * rushed: the foot could not make the landing point without a dash. */
+            float into = tm->progress * transfer_s;
+            st->hold = into > 2.0f * dt_s + TRAJ_LATE_MARGIN_S;
+            float before = dt_s - into;
             float xy[2] = {st->foot[0], st->foot[1]};
             traj_ground_flow(&st->cmd, (before > 0.0f) ? before : 0.0f, st->foot, xy);
             st->lift[0] = xy[0];
@@ -278,16 +286,16 @@ traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const ga
             st->lift[2] = -st->height;
             traj_ground_velocity(&st->cmd, xy, st->lift_vel);
             st->step_height = st->cmd.step_height;
-            /* Entered late (start-up inside a transfer, a clock jump): finish from here. */
-            st->progress0 = (tm->progress * transfer_s > dt_s) ? tm->progress : 0.0f;
-            if (st->progress0 > 0.0f) {
-                memcpy(st->lift, st->foot, sizeof st->lift);
-            }
         }
-        float span = 1.0f - st->progress0;
-        float tau = (span > 0.0f) ? (tm->progress - st->progress0) / span : 1.0f;
-        tau = (tau < 0.0f) ? 0.0f : ((tau > 1.0f) ? 1.0f : tau);
-        traj_transfer_point(st, cfg, tau, transfer_s * span, support_s);
+        if (st->hold) {
+            float xy[2] = {st->foot[0], st->foot[1]};
+            traj_ground_flow(&st->cmd, dt_s, st->foot, xy);
+            st->foot[0] = xy[0];
+            st->foot[1] = xy[1];
+            st->foot[2] = -st->height;
+        } else {
+            traj_transfer_point(st, cfg, tm->progress, transfer_s, support_s);
+        }
     }
     st->stage = tm->stage;
     traj_copy_out(st, foot_out);

@@ -5,7 +5,9 @@
  * foot does not slip on the ground. Transfer: a cubic path in the body frame whose ground
  * velocity is zero at lift-off and touch-down (so the vertical velocity is zero there too), a
  * step-height bump, and a landing point chosen so that the next support stroke is centred on
- * the neutral foothold. The body height command is rate limited so feet never jump. */
+ * the neutral foothold. The body height command is rate limited so feet never jump. A
+ * transfer entered late (start-up or a clock jump into its middle) is not rushed: the foot
+ * stays down, moving with the ground, until the next support begins. */
 #ifndef TRAJ_H
 #define TRAJ_H
 
@@ -49,7 +51,7 @@ typedef struct {
     float lift_vel[2];  /* body-frame foot velocity at lift-off, m/s */
     float step_height;  /* latched at lift-off */
     float height;       /* rate-limited body height in use */
-    float progress0;    /* transfer progress when the transfer was entered (0 normally) */
+    bool hold;          /* this transfer was entered late (a clock jump): the foot stays down */
     traj_cmd_t cmd;     /* last valid command */
     gait_stage_t stage; /* stage of the previous update */
     bool started;

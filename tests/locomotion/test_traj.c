@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <string.h>
 
 #include "gait.h"
 #include "traj.h"
@@ -97,7 +98,7 @@ static double run_leg(const traj_cmd_t *cmd, gait_leg_t leg, float period, float
                 steps_done++;
                 start_w[0] = w[0];
                 start_w[1] = w[1];
-                if (steps_done >= 2u) {
+                if (steps_done >= 3u) { /* the first stroke may follow a skipped step */
                     *worst_centre = fmax(*worst_centre, best_centre);
                 }
                 best_centre = 1e9;
@@ -121,7 +122,7 @@ static double run_leg(const traj_cmd_t *cmd, gait_leg_t leg, float period, float
         prev_foot[2] = foot[2];
         prev = tm.stage;
     }
-    assert_true(steps_done >= 2u);
+    assert_true(steps_done >= 3u);
     return worst;
 }
 
@@ -302,6 +303,43 @@ static void stances_are_footholds(void **state)
                      TRAJ_ERR_CONFIG);
 }
 
+/* Entering a transfer late (start-up or a clock jump into its middle) does not rush the foot
+ * to the landing point: it stays down for that step, and the next step is a normal one. */
+static void late_transfer_is_skipped_not_rushed(void **state)
+{
+    (void)state;
+    const traj_cmd_t *cmd = &cmd_cases[0].cmd;
+    traj_leg_t st;
+    assert_int_equal(traj_leg_init(&st, &cfg_lf, cmd), TRAJ_OK);
+    gait_leg_t leg = {0.0f, 0.75f};
+    const float dt = 1e-3f;
+    float prev[3] = {st.foot[0], st.foot[1], st.foot[2]};
+    float top = -1.0f;
+    for (unsigned k = 0; k < 1200u; k++) {
+        /* start at gait phase 0.12: half way through leg 0's transfer */
+        float phase = 0.12f + (float)k * dt;
+        gait_timing_t tm;
+        gait_leg_timing(leg, phase, &tm);
+        float foot[3];
+        assert_int_equal(traj_update(&st, &cfg_lf, &tm, cmd, 1.0f, dt, foot), TRAJ_OK);
+        float step = sqrtf((foot[0] - prev[0]) * (foot[0] - prev[0]) +
+                           (foot[1] - prev[1]) * (foot[1] - prev[1]) +
+                           (foot[2] - prev[2]) * (foot[2] - prev[2]));
+        /* No dash: the catch-up step after the skipped one covers at most a cycle's travel. */
+        float bound = traj_transfer_speed_bound(cmd->vx * 1.0f, cmd->vx, cmd->step_height, 0.25f);
+        assert_true(step <= bound * dt);
+        if (phase < 0.25f) {
+            assert_float_equal(foot[2], -cmd->body_height, 1e-6f); /* stayed down */
+        }
+        if (phase > 1.0f && phase < 1.25f) {
+            top = fmaxf(top, foot[2]);
+        }
+        memcpy(prev, foot, sizeof prev);
+    }
+    /* the next transfer lifted the foot by the step height */
+    assert_float_equal(top, -cmd->body_height + cmd->step_height, 1e-3f);
+}
+
 /* Any mix of good and bad commands, timings and time steps: the foot target is always
  * finite, and bounded once the garbage stops (no state is poisoned). */
 static void garbage_never_poisons_the_state(void **state)
@@ -381,6 +419,7 @@ int main(void)
         cmocka_unit_test(bad_input_is_refused),
         cmocka_unit_test(body_height_is_rate_limited),
         cmocka_unit_test(stances_are_footholds),
+        cmocka_unit_test(late_transfer_is_skipped_not_rushed),
         cmocka_unit_test(garbage_never_poisons_the_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

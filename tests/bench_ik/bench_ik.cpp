@@ -86,6 +86,7 @@ int main()
     const int n_targets = 2000;
     Rng rng{0xbe4c0001ull};
     std::vector<KDL::Vector> targets;
+    std::vector<KDL::JntArray> near_q; // warm start: the target's joints off by 0.02 rad
     std::vector<float> targets_f;
     targets.reserve(n_targets);
     targets_f.reserve(3 * n_targets);
@@ -100,6 +101,11 @@ int main()
         float p[3] = {static_cast<float>(f.p.x()), static_cast<float>(f.p.y()),
                       static_cast<float>(f.p.z())};
         targets.emplace_back(p[0], p[1], p[2]);
+        KDL::JntArray w(3);
+        for (unsigned j = 0; j < 3; j++) {
+            w(j) = q(j) + 0.02;
+        }
+        near_q.push_back(w);
         targets_f.insert(targets_f.end(), p, p + 3);
     }
 
@@ -107,10 +113,16 @@ int main()
     // targets, and each one's best round (least disturbed) and median round are reported.
     Eigen::Matrix<double, 6, 1> weights;
     weights << 1.0, 1.0, 1.0, 0.0, 0.0, 0.0; // position only: orientation weights 0
-    const double eps_list[2] = {1e-5, 1e-9}; // KDL's default tolerance, and a tight one
+    // KDL at its default tolerance and at a tight one, from a cold start; and at its default
+    // tolerance warm-started next to the answer, as a controller reusing the previous tick's
+    // solution would (KDL's best case).
+    const int n_cfg = 3;
+    const double eps_list[n_cfg] = {1e-5, 1e-9, 1e-5};
+    const bool warm[n_cfg] = {false, false, true};
     KDL::ChainIkSolverPos_LMA lma0(chain, weights, eps_list[0], 500, 1e-15);
     KDL::ChainIkSolverPos_LMA lma1(chain, weights, eps_list[1], 500, 1e-15);
-    KDL::ChainIkSolverPos_LMA *lma[2] = {&lma0, &lma1};
+    KDL::ChainIkSolverPos_LMA lma2(chain, weights, eps_list[2], 500, 1e-15);
+    KDL::ChainIkSolverPos_LMA *lma[n_cfg] = {&lma0, &lma1, &lma2};
     KDL::JntArray seed(3); // a neutral standing pose: every KDL solve starts cold from it
     seed(0) = 0.0;
     seed(1) = -0.6;
@@ -118,7 +130,7 @@ int main()
 
     const int rounds = 9;
     std::vector<double> t_ours;
-    std::vector<double> t_kdl[2];
+    std::vector<double> t_kdl[n_cfg];
     std::vector<float> q_ours(3 * n_targets);
     volatile float sink = 0.0f;
     KDL::JntArray q(3);
@@ -132,10 +144,10 @@ int main()
             sink = sink + q_ours[static_cast<size_t>(k)];
         }
         t_ours.push_back((now_ns() - t0) / (static_cast<double>(reps) * n_targets));
-        for (int e = 0; e < 2; e++) {
+        for (int e = 0; e < n_cfg; e++) {
             double t1 = now_ns();
             for (int i = 0; i < n_targets; i++) {
-                (void)lma[e]->CartToJnt(seed, KDL::Frame(targets[i]), q);
+                (void)lma[e]->CartToJnt(warm[e] ? near_q[i] : seed, KDL::Frame(targets[i]), q);
             }
             t_kdl[e].push_back((now_ns() - t1) / n_targets);
             sink = sink + static_cast<float>(q(0));
@@ -159,11 +171,11 @@ int main()
         fk.JntToCart(qq, f);
         ours_err = std::fmax(ours_err, (f.p - targets[i]).Norm());
     }
-    double kdl_err[2] = {0.0, 0.0};
-    unsigned kdl_fail[2] = {0, 0};
-    for (int e = 0; e < 2; e++) {
+    double kdl_err[n_cfg] = {0.0, 0.0, 0.0};
+    unsigned kdl_fail[n_cfg] = {0, 0, 0};
+    for (int e = 0; e < n_cfg; e++) {
         for (int i = 0; i < n_targets; i++) {
-            if (lma[e]->CartToJnt(seed, KDL::Frame(targets[i]), q) < 0) {
+            if (lma[e]->CartToJnt(warm[e] ? near_q[i] : seed, KDL::Frame(targets[i]), q) < 0) {
                 kdl_fail[e]++;
             }
             KDL::Frame f;
@@ -188,12 +200,14 @@ int main()
     std::printf("bench_ik: leg_ik_solve (analytic, float): %9.1f ns (%.1f), worst round-trip "
                 "error %.3g um, %u flagged\n",
                 ours_best, ours_med, ours_err * 1e6, flagged);
-    for (int e = 0; e < 2; e++) {
-        std::printf("bench_ik: KDL ChainIkSolverPos_LMA eps %.0e (double): %9.1f ns (%.1f), "
+    for (int e = 0; e < n_cfg; e++) {
+        const char *start = warm[e] ? "warm" : "cold";
+        std::printf("bench_ik: KDL ChainIkSolverPos_LMA eps %.0e %s (double): %9.1f ns (%.1f), "
                     "worst round-trip error %.3g um, %u not converged\n",
-                    eps_list[e], best(t_kdl[e]), median(t_kdl[e]), kdl_err[e] * 1e6, kdl_fail[e]);
-        std::printf("bench_ik: ratio KDL(eps %.0e) / leg_ik_solve: %.0fx best, %.0fx median\n",
-                    eps_list[e], best(t_kdl[e]) / ours_best, median(t_kdl[e]) / ours_med);
+                    eps_list[e], start, best(t_kdl[e]), median(t_kdl[e]), kdl_err[e] * 1e6,
+                    kdl_fail[e]);
+        std::printf("bench_ik: ratio KDL(eps %.0e %s) / leg_ik_solve: %.0fx best, %.0fx median\n",
+                    eps_list[e], start, best(t_kdl[e]) / ours_best, median(t_kdl[e]) / ours_med);
     }
     (void)sink;
     return 0;

@@ -55,7 +55,8 @@ typedef enum {
     GAIT_ERR_DUTY,       /* duty factor not in (0, 1] or not finite */
     GAIT_ERR_PERIOD,     /* period not in (0, 60] s or not finite */
     GAIT_ERR_LEG,        /* leg index >= leg count */
-    GAIT_ERR_MISMATCH    /* transition between gaits of different leg counts */
+    GAIT_ERR_MISMATCH,   /* transition between gaits of different leg counts, or K = 0 */
+    GAIT_ERR_PHASE       /* non-finite start phase of a transition */
 } gait_status_t;
 
 /* One leg's timing within a gait: all a single-leg node needs to follow the gait. */

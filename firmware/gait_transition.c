@@ -77,7 +77,10 @@ gait_status_t gait_transition_plan_leg(const gait_t *a, const gait_t *b, uint8_t
     if (leg >= a->leg_count) {
         return GAIT_ERR_LEG;
     }
-    if (!lm_is_finite(start_phase) || steps == 0u) {
+    if (!lm_is_finite(start_phase)) {
+        return GAIT_ERR_PHASE;
+    }
+    if (steps == 0u) {
         return GAIT_ERR_MISMATCH;
     }
     gait_leg_t la = a->legs[leg];
@@ -120,7 +123,7 @@ gait_status_t gait_transition_plan(const gait_t *a, const gait_t *b, float start
         return (s != GAIT_OK) ? s : GAIT_ERR_MISMATCH;
     }
     if (!lm_is_finite(start_phase)) {
-        return GAIT_ERR_MISMATCH;
+        return GAIT_ERR_PHASE;
     }
     gait_transition_t t;
     memset(&t, 0, sizeof t);

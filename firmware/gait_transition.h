@@ -41,12 +41,14 @@ typedef struct {
 } gait_transition_t;
 
 /* Plans the transition from a to b starting at gait phase start_phase. Fails on NULL, bad
- * gaits (gait_check), different leg counts (GAIT_ERR_MISMATCH) or a non-finite phase. */
+ * gaits (gait_check), different leg counts (GAIT_ERR_MISMATCH) or a non-finite phase
+ * (GAIT_ERR_PHASE); *out is then untouched. */
 gait_status_t gait_transition_plan(const gait_t *a, const gait_t *b, float start_phase,
                                    gait_transition_t *out);
 
 /* The same plan for a single leg (what a per-leg node stores); `steps` must be the common K of
- * gait_transition_steps() so all legs stay coordinated. */
+ * gait_transition_steps() so all legs stay coordinated (0 fails with GAIT_ERR_MISMATCH); the
+ * other failures as gait_transition_plan(), plus GAIT_ERR_LEG for a leg out of range. */
 gait_status_t gait_transition_plan_leg(const gait_t *a, const gait_t *b, uint8_t leg,
                                        float start_phase, uint8_t steps,
                                        gait_transition_leg_t *out);

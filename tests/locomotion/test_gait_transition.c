@@ -253,7 +253,7 @@ static void plan_errors(void **state)
     assert_int_equal(gait_lookup(GAIT_WALK, 4, 0, &walk), GAIT_OK);
     assert_int_equal(gait_lookup(GAIT_TRIPOD, 6, 0, &tripod), GAIT_OK);
     assert_int_equal(gait_transition_plan(&walk, &tripod, 0.2f, &t), GAIT_ERR_MISMATCH);
-    assert_int_equal(gait_transition_plan(&walk, &walk, NAN, &t), GAIT_ERR_MISMATCH);
+    assert_int_equal(gait_transition_plan(&walk, &walk, NAN, &t), GAIT_ERR_PHASE);
     assert_int_equal(gait_transition_plan(NULL, &walk, 0.0f, &t), GAIT_ERR_NULL);
     gait_t bad = walk;
     bad.legs[1].duty = 0.0f;

@@ -131,6 +131,9 @@ static void support_feet_do_not_slip(void **state)
     (void)state;
     const gait_leg_t legs[] = {{0.0f, 0.75f}, {0.3f, 0.5f}, {0.6f, 0.35f}};
     const unsigned cycles = (LEG_TEST_SCALE > 1) ? 3u : 6u;
+    double worst_slip = 0.0;
+    double worst_centre = 0.0;
+    double worst_jump = 0.0;
     for (size_t c = 0; c < N_CMD_CASES; c++) {
         for (size_t l = 0; l < sizeof legs / sizeof legs[0]; l++) {
             double centre;
@@ -150,13 +153,14 @@ static void support_feet_do_not_slip(void **state)
                 fail_msg("%s: foot moved %.3g times the speed bound in one tick", cmd_cases[c].name,
                          jump);
             }
-            if (c == 0u && l == 0u) {
-                print_message("traj: straight walk slip %.3g um, centre miss %.3g um, "
-                              "peak speed / bound %.3f\n",
-                              slip * 1e6, centre * 1e6, jump);
-            }
+            worst_slip = fmax(worst_slip, slip);
+            worst_centre = fmax(worst_centre, centre);
+            worst_jump = fmax(worst_jump, jump);
         }
     }
+    print_message("traj: %u commands x 3 duties: worst support slip %.3g um, worst stroke centre "
+                  "miss %.3g um, peak speed / bound %.3f\n",
+                  (unsigned)N_CMD_CASES, worst_slip * 1e6, worst_centre * 1e6, worst_jump);
 }
 
 /* Foot z at a given transfer progress, from a fresh lift-off at progress 0. */

@@ -1,0 +1,308 @@
+/* Pack and unpack driven by the message table: one engine, so every message follows the same
+ * rules (exact length, reserved bits zero, raw ranges, no clamping). */
+#include <math.h>
+#include <string.h>
+
+#include "legproto.h"
+
+const char *proto_status_name(proto_status_t st)
+{
+    switch (st) {
+    case PROTO_OK:
+        return "ok";
+    case PROTO_E_NULL:
+        return "null argument";
+    case PROTO_E_UNKNOWN_ID:
+        return "unknown id";
+    case PROTO_E_WRONG_ID:
+        return "wrong id";
+    case PROTO_E_FLAGS:
+        return "extended, remote or error frame";
+    case PROTO_E_NODE:
+        return "node id not allowed";
+    case PROTO_E_LENGTH:
+        return "wrong length";
+    case PROTO_E_RESERVED:
+        return "reserved bits set";
+    case PROTO_E_RANGE:
+        return "value out of range";
+    case PROTO_E_NOT_FINITE:
+        return "value not finite";
+    }
+    return "unknown status";
+}
+
+static uint64_t bits_mask(uint8_t len)
+{
+    return len >= 64u ? ~(uint64_t)0 : (((uint64_t)1 << len) - 1u);
+}
+
+static uint64_t load_le(const uint8_t *data, uint8_t len)
+{
+    uint64_t v = 0;
+    for (uint8_t i = 0; i < len && i < 8u; i++) {
+        v |= (uint64_t)data[i] << (8u * i);
+    }
+    return v;
+}
+
+static void store_le(uint64_t v, uint8_t *data, uint8_t len)
+{
+    for (uint8_t i = 0; i < len && i < 8u; i++) {
+        data[i] = (uint8_t)(v >> (8u * i));
+    }
+}
+
+static uint64_t used_bits(const proto_msg_desc_t *d)
+{
+    uint64_t m = 0;
+    for (uint8_t i = 0; i < d->signal_count; i++) {
+        m |= bits_mask(d->signals[i].bit_len) << d->signals[i].start_bit;
+    }
+    return m;
+}
+
+static int64_t extract(const proto_signal_desc_t *s, uint64_t word)
+{
+    uint64_t u = (word >> s->start_bit) & bits_mask(s->bit_len);
+    if (s->is_signed && s->bit_len < 64u && (u >> (s->bit_len - 1u)) != 0u) {
+        u |= ~bits_mask(s->bit_len); /* sign-extend */
+    }
+    int64_t r;
+    memcpy(&r, &u, sizeof r); /* two's complement reinterpretation */
+    return r;
+}
+
+int64_t proto_signal_raw(const proto_signal_desc_t *s, const uint8_t *data, uint8_t len)
+{
+    if (s == NULL || data == NULL || (unsigned)s->start_bit + s->bit_len > 8u * len) {
+        return 0;
+    }
+    return extract(s, load_le(data, len));
+}
+
+float proto_signal_phys(const proto_signal_desc_t *s, int64_t raw)
+{
+    if (s == NULL) {
+        return 0.0f;
+    }
+    return (float)raw * s->scale + s->offset;
+}
+
+static bool node_allowed(proto_node_rule_t rule, uint8_t node)
+{
+    switch (rule) {
+    case PROTO_NODES_BROADCAST:
+        return node == 0u;
+    case PROTO_NODES_ANY:
+        return node <= PROTO_NODE_MAX;
+    case PROTO_NODES_LEG:
+        return node >= 1u && node <= PROTO_NODE_MAX;
+    }
+    return false;
+}
+
+/* Reads a struct field as a raw value; E_NOT_FINITE or E_RANGE for floats that do not fit. */
+static proto_status_t field_to_raw(const proto_signal_desc_t *s, const uint8_t *msg, int64_t *raw)
+{
+    const uint8_t *p = msg + s->field_offset;
+    switch (s->ctype) {
+    case PROTO_CT_F32: {
+        float v;
+        memcpy(&v, p, sizeof v);
+        if (!isfinite(v)) {
+            return PROTO_E_NOT_FINITE;
+        }
+        float x = floorf((v - s->offset) / s->scale + 0.5f);
+        /* compare in float before converting, so that huge values never reach the cast */
+        if (x < (float)s->raw_min || x > (float)s->raw_max + 1.0f) {
+            return PROTO_E_RANGE;
+        }
+        int64_t r = (int64_t)x;
+        if (r == s->raw_max + 1 && s->wraps) {
+            r = s->raw_min;
+        }
+        *raw = r;
+        break;
+    }
+    case PROTO_CT_U8:
+        *raw = *p;
+        break;
+    case PROTO_CT_U16: {
+        uint16_t v;
+        memcpy(&v, p, sizeof v);
+        *raw = v;
+        break;
+    }
+    case PROTO_CT_U32: {
+        uint32_t v;
+        memcpy(&v, p, sizeof v);
+        *raw = v;
+        break;
+    }
+    default:
+        return PROTO_E_RANGE;
+    }
+    return (*raw < s->raw_min || *raw > s->raw_max) ? PROTO_E_RANGE : PROTO_OK;
+}
+
+static void raw_to_field(const proto_signal_desc_t *s, int64_t raw, uint8_t *msg)
+{
+    uint8_t *p = msg + s->field_offset;
+    switch (s->ctype) {
+    case PROTO_CT_F32: {
+        float v = proto_signal_phys(s, raw);
+        memcpy(p, &v, sizeof v);
+        break;
+    }
+    case PROTO_CT_U8:
+        *p = (uint8_t)raw;
+        break;
+    case PROTO_CT_U16: {
+        uint16_t v = (uint16_t)raw;
+        memcpy(p, &v, sizeof v);
+        break;
+    }
+    case PROTO_CT_U32: {
+        uint32_t v = (uint32_t)raw;
+        memcpy(p, &v, sizeof v);
+        break;
+    }
+    default:
+        break;
+    }
+}
+
+proto_status_t proto_pack_desc(const proto_msg_desc_t *d, uint8_t node, const void *msg,
+                               proto_frame_t *out)
+{
+    if (d == NULL || msg == NULL || out == NULL) {
+        return PROTO_E_NULL;
+    }
+    if (!node_allowed(d->nodes, node)) {
+        return PROTO_E_NODE;
+    }
+    uint64_t word = 0;
+    for (uint8_t i = 0; i < d->signal_count; i++) {
+        const proto_signal_desc_t *s = &d->signals[i];
+        int64_t raw = 0;
+        proto_status_t st = field_to_raw(s, (const uint8_t *)msg, &raw);
+        if (st != PROTO_OK) {
+            return st;
+        }
+        uint64_t u;
+        memcpy(&u, &raw, sizeof u);
+        word |= (u & bits_mask(s->bit_len)) << s->start_bit;
+    }
+    proto_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.id = PROTO_ID(d->fc, node);
+    f.len = d->dlc;
+    store_le(word, f.data, d->dlc);
+    *out = f;
+    return PROTO_OK;
+}
+
+proto_status_t proto_unpack_desc(const proto_msg_desc_t *d, const proto_frame_t *f, void *msg)
+{
+    if (d == NULL || f == NULL || msg == NULL) {
+        return PROTO_E_NULL;
+    }
+    if (f->id > 0x7FFu || PROTO_ID_FC(f->id) != (uint8_t)d->fc) {
+        return PROTO_E_WRONG_ID;
+    }
+    if (f->flags != 0u) {
+        return PROTO_E_FLAGS;
+    }
+    if (!node_allowed(d->nodes, PROTO_ID_NODE(f->id))) {
+        return PROTO_E_NODE;
+    }
+    if (f->len != d->dlc) {
+        return PROTO_E_LENGTH;
+    }
+    uint64_t word = load_le(f->data, f->len);
+    if ((word & ~used_bits(d)) != 0u) {
+        return PROTO_E_RESERVED;
+    }
+    for (uint8_t i = 0; i < d->signal_count; i++) {
+        int64_t raw = extract(&d->signals[i], word);
+        if (raw < d->signals[i].raw_min || raw > d->signals[i].raw_max) {
+            return PROTO_E_RANGE;
+        }
+    }
+    /* every check passed: only now is the caller's struct written */
+    uint8_t tmp[sizeof(proto_msg_t)];
+    memset(tmp, 0, sizeof tmp);
+    for (uint8_t i = 0; i < d->signal_count; i++) {
+        raw_to_field(&d->signals[i], extract(&d->signals[i], word), tmp);
+    }
+    memcpy(msg, tmp, d->struct_size);
+    return PROTO_OK;
+}
+
+#define WRAP_BCAST(nm, FC, type)                                                                   \
+    proto_status_t proto_pack_##nm(const type *m, proto_frame_t *out)                              \
+    {                                                                                              \
+        return proto_pack_desc(proto_msg_by_fc(FC), PROTO_NODE_BROADCAST, m, out);                 \
+    }                                                                                              \
+    proto_status_t proto_unpack_##nm(const proto_frame_t *f, type *out)                            \
+    {                                                                                              \
+        return proto_unpack_desc(proto_msg_by_fc(FC), f, out);                                     \
+    }
+
+#define WRAP_NODE(nm, FC, type)                                                                    \
+    proto_status_t proto_pack_##nm(uint8_t node, const type *m, proto_frame_t *out)                \
+    {                                                                                              \
+        return proto_pack_desc(proto_msg_by_fc(FC), node, m, out);                                 \
+    }                                                                                              \
+    proto_status_t proto_unpack_##nm(const proto_frame_t *f, type *out)                            \
+    {                                                                                              \
+        return proto_unpack_desc(proto_msg_by_fc(FC), f, out);                                     \
+    }
+
+WRAP_NODE(estop, PROTO_FC_ESTOP, proto_estop_t)
+WRAP_BCAST(gait_clock, PROTO_FC_GAIT_CLOCK, proto_gait_clock_t)
+WRAP_BCAST(motion, PROTO_FC_MOTION, proto_motion_t)
+WRAP_NODE(node_cmd, PROTO_FC_NODE_CMD, proto_node_cmd_t)
+WRAP_NODE(emcy, PROTO_FC_EMCY, proto_emcy_t)
+WRAP_NODE(leg_state, PROTO_FC_LEG_STATE, proto_leg_state_t)
+WRAP_NODE(foot, PROTO_FC_FOOT, proto_foot_t)
+WRAP_NODE(param_req, PROTO_FC_PARAM_REQ, proto_param_req_t)
+WRAP_NODE(param_resp, PROTO_FC_PARAM_RESP, proto_param_resp_t)
+WRAP_NODE(heartbeat, PROTO_FC_HEARTBEAT, proto_heartbeat_t)
+
+proto_status_t proto_encode(const proto_msg_t *m, proto_frame_t *out)
+{
+    if (m == NULL || out == NULL) {
+        return PROTO_E_NULL;
+    }
+    const proto_msg_desc_t *d = proto_msg_by_fc((uint8_t)m->fc);
+    if (d == NULL) {
+        return PROTO_E_UNKNOWN_ID;
+    }
+    return proto_pack_desc(d, m->node, &m->u, out);
+}
+
+proto_status_t proto_decode(const proto_frame_t *f, proto_msg_t *out)
+{
+    if (f == NULL || out == NULL) {
+        return PROTO_E_NULL;
+    }
+    if (f->flags != 0u) {
+        return PROTO_E_FLAGS;
+    }
+    const proto_msg_desc_t *d = proto_msg_by_id(f->id);
+    if (d == NULL) {
+        return PROTO_E_UNKNOWN_ID;
+    }
+    proto_msg_t tmp;
+    memset(&tmp, 0, sizeof tmp);
+    proto_status_t st = proto_unpack_desc(d, f, &tmp.u);
+    if (st != PROTO_OK) {
+        return st;
+    }
+    tmp.fc = d->fc;
+    tmp.node = PROTO_ID_NODE(f->id);
+    *out = tmp;
+    return PROTO_OK;
+}

@@ -1,47 +1,567 @@
-/* candump log line parser and formatter (freestanding). */
+/* candump log line parser and formatter. Freestanding: buffers in, buffers out. One pass over
+ * the line, no backtracking; every refusal names the column it stopped at. */
 #include <string.h>
 
 #include "proto_log.h"
 
 const char *proto_log_status_text(proto_log_status_t st)
 {
-    (void)st;
-    return "not implemented";
+    switch (st) {
+    case PROTO_LOG_OK:
+        return "ok";
+    case PROTO_LOG_SKIP:
+        return "no frame on this line";
+    case PROTO_LOG_E_TOO_LONG:
+        return "line too long";
+    case PROTO_LOG_E_CHAR:
+        return "control or non-ASCII character";
+    case PROTO_LOG_E_TS_OPEN:
+        return "expected '(' opening the timestamp";
+    case PROTO_LOG_E_TS_SEC:
+        return "expected decimal seconds in the timestamp";
+    case PROTO_LOG_E_TS_RANGE:
+        return "timestamp seconds overflow";
+    case PROTO_LOG_E_TS_DOT:
+        return "expected '.' in the timestamp";
+    case PROTO_LOG_E_TS_FRAC:
+        return "timestamp needs 6 or 9 decimals";
+    case PROTO_LOG_E_TS_CLOSE:
+        return "expected ')' closing the timestamp";
+    case PROTO_LOG_E_SPACE:
+        return "expected one space";
+    case PROTO_LOG_E_IFACE:
+        return "bad interface name (1 to 15 printable characters)";
+    case PROTO_LOG_E_ID_HEX:
+        return "non-hex character in the CAN id";
+    case PROTO_LOG_E_ID_DIGITS:
+        return "CAN id needs 3 or 8 hex digits";
+    case PROTO_LOG_E_ID_RANGE:
+        return "CAN id out of range";
+    case PROTO_LOG_E_HASH:
+        return "expected '#' after the CAN id";
+    case PROTO_LOG_E_DATA_HEX:
+        return "non-hex character in the data";
+    case PROTO_LOG_E_ODD:
+        return "odd number of hex digits in the data";
+    case PROTO_LOG_E_DOT:
+        return "'.' only between two data bytes";
+    case PROTO_LOG_E_TOO_MANY:
+        return "too many data bytes";
+    case PROTO_LOG_E_FD_LEN:
+        return "CAN FD data length not 0-8, 12, 16, 20, 24, 32, 48 or 64";
+    case PROTO_LOG_E_FD_FLAGS:
+        return "expected a hex flags nibble after '##'";
+    case PROTO_LOG_E_FD_ERR:
+        return "error frame written as CAN FD";
+    case PROTO_LOG_E_RTR_LEN:
+        return "remote frame length not 0-8";
+    case PROTO_LOG_E_DLC:
+        return "'_' DLC must be 9-F after exactly 8 data bytes";
+    case PROTO_LOG_E_TRAILING:
+        return "unexpected text after the frame (only \" R\" or \" T\")";
+    case PROTO_LOG_E_NO_NEWLINE:
+        return "last line has no newline (log cut off)";
+    }
+    return "unknown error";
+}
+
+/* hex digit value, or 0xFF */
+static uint8_t hexval(char c)
+{
+    if (c >= '0' && c <= '9') {
+        return (uint8_t)(c - '0');
+    }
+    if (c >= 'A' && c <= 'F') {
+        return (uint8_t)(c - 'A' + 10);
+    }
+    if (c >= 'a' && c <= 'f') {
+        return (uint8_t)(c - 'a' + 10);
+    }
+    return 0xFFu;
+}
+
+static bool is_digit(char c)
+{
+    return c >= '0' && c <= '9';
+}
+
+static bool fd_len_ok(size_t n)
+{
+    return n <= 8u || n == 12u || n == 16u || n == 20u || n == 24u || n == 32u || n == 48u ||
+           n == 64u;
+}
+
+/* Parses hex bytes with optional '.' separators from s[*i] up to end or a space / '_'. */
+static proto_log_status_t parse_data(const char *s, size_t n, size_t *i, uint8_t *data, size_t max,
+                                     size_t *count)
+{
+    size_t k = 0;
+    size_t p = *i;
+    while (p < n && s[p] != ' ' && s[p] != '_') {
+        if (s[p] == '.') {
+            /* a separator must sit between two bytes */
+            if (k == 0u || p + 1u >= n || hexval(s[p + 1u]) == 0xFFu) {
+                *i = p;
+                return PROTO_LOG_E_DOT;
+            }
+            p++;
+        }
+        uint8_t hi = hexval(s[p]);
+        if (hi == 0xFFu) {
+            *i = p;
+            return PROTO_LOG_E_DATA_HEX;
+        }
+        if (p + 1u >= n || s[p + 1u] == ' ' || s[p + 1u] == '.' || s[p + 1u] == '_') {
+            *i = p + 1u;
+            return PROTO_LOG_E_ODD;
+        }
+        uint8_t lo = hexval(s[p + 1u]);
+        if (lo == 0xFFu) {
+            *i = p + 1u;
+            return PROTO_LOG_E_DATA_HEX;
+        }
+        if (k >= max) {
+            *i = p;
+            return PROTO_LOG_E_TOO_MANY;
+        }
+        data[k++] = (uint8_t)((hi << 4) | lo);
+        p += 2u;
+    }
+    *i = p;
+    *count = k;
+    return PROTO_LOG_OK;
+}
+
+static bool starts_with(const char *s, size_t n, const char *word)
+{
+    size_t w = strlen(word);
+    return n >= w && memcmp(s, word, w) == 0;
+}
+
+/* Parses after the id's '#' (at s[i]) into f; *i is left at the failing column on error. */
+static proto_log_status_t parse_payload(const char *s, size_t n, size_t *i, proto_log_frame_t *f)
+{
+    size_t p = *i;
+    proto_log_status_t st;
+    size_t count = 0;
+    if (p < n && s[p] == '#') {
+        p++;
+        if ((f->flags & PROTO_LOG_ERR) != 0u) {
+            *i = p - 2u;
+            return PROTO_LOG_E_FD_ERR;
+        }
+        uint8_t fl = p < n ? hexval(s[p]) : 0xFFu;
+        if (fl == 0xFFu) {
+            *i = p;
+            return PROTO_LOG_E_FD_FLAGS;
+        }
+        f->flags |= PROTO_LOG_FD;
+        f->fd_flags = fl;
+        p++;
+        size_t start = p;
+        st = parse_data(s, n, &p, f->data, PROTO_LOG_MAX_DATA, &count);
+        if (st == PROTO_LOG_OK && p < n && s[p] == '_') {
+            st = PROTO_LOG_E_DLC;
+        }
+        if (st == PROTO_LOG_OK && !fd_len_ok(count)) {
+            p = start;
+            st = PROTO_LOG_E_FD_LEN;
+        }
+        f->len = (uint8_t)count;
+    } else if (p < n && (s[p] == 'R' || s[p] == 'r')) {
+        p++;
+        f->flags |= PROTO_LOG_RTR;
+        f->len = 0;
+        st = PROTO_LOG_OK;
+        if (p < n && s[p] != ' ' && s[p] != '_') {
+            if (s[p] < '0' || s[p] > '8') {
+                *i = p;
+                return PROTO_LOG_E_RTR_LEN;
+            }
+            f->len = (uint8_t)(s[p] - '0');
+            p++;
+        }
+    } else {
+        st = parse_data(s, n, &p, f->data, 8u, &count);
+        f->len = (uint8_t)count;
+    }
+    if (st != PROTO_LOG_OK) {
+        *i = p;
+        return st;
+    }
+    if (p < n && s[p] == '_') {
+        uint8_t d = p + 1u < n ? hexval(s[p + 1u]) : 0xFFu;
+        if ((f->flags & PROTO_LOG_FD) != 0u || f->len != 8u || d < 9u || d > 15u) {
+            *i = p;
+            return PROTO_LOG_E_DLC;
+        }
+        f->len8_dlc = d;
+        p += 2u;
+    }
+    *i = p;
+    return PROTO_LOG_OK;
 }
 
 proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame_t *out,
                                    size_t *col)
 {
-    (void)line;
-    (void)len;
-    (void)out;
-    if (col != NULL) {
-        *col = 1;
+    size_t dummy = 0;
+    if (col == NULL) {
+        col = &dummy;
     }
-    return PROTO_LOG_E_CHAR;
+    *col = 0;
+    if (line == NULL || out == NULL) {
+        *col = 1;
+        return PROTO_LOG_E_CHAR;
+    }
+    if (len > PROTO_LOG_LINE_MAX) {
+        *col = PROTO_LOG_LINE_MAX + 1u;
+        return PROTO_LOG_E_TOO_LONG;
+    }
+    const char *s = line;
+    size_t n = len;
+    bool blank = true;
+    for (size_t k = 0; k < n; k++) {
+        unsigned char c = (unsigned char)s[k];
+        if (c == ' ' || c == '\t') {
+            continue;
+        }
+        blank = false;
+        if (c < 0x20u || c >= 0x7Fu) {
+            *col = k + 1u;
+            return PROTO_LOG_E_CHAR;
+        }
+    }
+    if (blank || starts_with(s, n, "DROPCOUNT")) {
+        return PROTO_LOG_SKIP;
+    }
+
+    proto_log_frame_t f;
+    memset(&f, 0, sizeof f);
+    size_t i = 0;
+    proto_log_status_t st = PROTO_LOG_OK;
+
+    /* (seconds.fraction) */
+    if (s[i] != '(') {
+        *col = i + 1u;
+        return PROTO_LOG_E_TS_OPEN;
+    }
+    i++;
+    size_t start = i;
+    uint64_t sec = 0;
+    while (i < n && is_digit(s[i])) {
+        uint64_t d = (uint64_t)(s[i] - '0');
+        if (sec > (UINT64_MAX - d) / 10u) {
+            *col = i + 1u;
+            return PROTO_LOG_E_TS_RANGE;
+        }
+        sec = sec * 10u + d;
+        i++;
+    }
+    if (i == start) {
+        *col = i + 1u;
+        return PROTO_LOG_E_TS_SEC;
+    }
+    if (i >= n || s[i] != '.') {
+        *col = i + 1u;
+        return PROTO_LOG_E_TS_DOT;
+    }
+    i++;
+    start = i;
+    uint32_t frac = 0;
+    while (i < n && is_digit(s[i]) && i - start < 9u) {
+        frac = frac * 10u + (uint32_t)(s[i] - '0');
+        i++;
+    }
+    size_t digits = i - start;
+    if ((digits != 6u && digits != 9u) || (i < n && is_digit(s[i]))) {
+        *col = (i < n && is_digit(s[i])) ? i + 1u : start + 1u;
+        return PROTO_LOG_E_TS_FRAC;
+    }
+    if (i >= n || s[i] != ')') {
+        *col = i + 1u;
+        return PROTO_LOG_E_TS_CLOSE;
+    }
+    i++;
+    f.ts_sec = sec;
+    f.ts_digits = (uint8_t)digits;
+    f.ts_nsec = digits == 6u ? frac * 1000u : frac;
+
+    /* interface */
+    if (i >= n || s[i] != ' ') {
+        *col = i + 1u;
+        return PROTO_LOG_E_SPACE;
+    }
+    i++;
+    start = i;
+    while (i < n && s[i] != ' ') {
+        if (s[i] == '\t' || i - start >= PROTO_LOG_IFNAME - 1u) {
+            *col = i + 1u;
+            return PROTO_LOG_E_IFACE;
+        }
+        i++;
+    }
+    if (i == start) {
+        *col = i + 1u;
+        return PROTO_LOG_E_IFACE;
+    }
+    memcpy(f.iface, s + start, i - start);
+    if (i >= n) {
+        *col = i + 1u;
+        return PROTO_LOG_E_SPACE;
+    }
+    i++;
+
+    /* id */
+    start = i;
+    uint32_t id = 0;
+    while (i < n && s[i] != '#') {
+        uint8_t h = hexval(s[i]);
+        if (h == 0xFFu) {
+            *col = i + 1u;
+            return i - start >= 1u && s[i] == ' ' ? PROTO_LOG_E_HASH : PROTO_LOG_E_ID_HEX;
+        }
+        if (i - start >= 8u) {
+            *col = i + 1u;
+            return PROTO_LOG_E_ID_DIGITS;
+        }
+        id = (id << 4) | h;
+        i++;
+    }
+    size_t id_digits = i - start;
+    if (i >= n) {
+        *col = i + 1u;
+        return id_digits == 0u ? PROTO_LOG_E_ID_DIGITS : PROTO_LOG_E_HASH;
+    }
+    if (id_digits == 3u) {
+        if (id > 0x7FFu) {
+            *col = start + 1u;
+            return PROTO_LOG_E_ID_RANGE;
+        }
+    } else if (id_digits == 8u) {
+        if ((id & 0xC0000000u) != 0u) {
+            *col = start + 1u;
+            return PROTO_LOG_E_ID_RANGE;
+        }
+        if ((id & PROTO_LOG_CAN_ERR_FLAG) != 0u) {
+            f.flags |= PROTO_LOG_ERR;
+            id &= PROTO_LOG_CAN_EFF_MASK;
+        } else {
+            f.flags |= PROTO_LOG_EXT;
+        }
+    } else {
+        *col = start + 1u;
+        return PROTO_LOG_E_ID_DIGITS;
+    }
+    f.id = id;
+    i++; /* '#' */
+
+    st = parse_payload(s, n, &i, &f);
+    if (st != PROTO_LOG_OK) {
+        *col = i + 1u;
+        return st;
+    }
+
+    /* optional direction */
+    if (i < n) {
+        if (n - i == 2u && s[i] == ' ' && (s[i + 1u] == 'R' || s[i + 1u] == 'T')) {
+            f.dir = s[i + 1u];
+        } else {
+            *col = i + 1u;
+            return PROTO_LOG_E_TRAILING;
+        }
+    }
+    *out = f;
+    return PROTO_LOG_OK;
+}
+
+/* ---- formatting ---- */
+
+static const char hex_upper[] = "0123456789ABCDEF";
+
+static bool iface_ok(const char *name)
+{
+    size_t k = 0;
+    for (; k < PROTO_LOG_IFNAME && name[k] != '\0'; k++) {
+        unsigned char c = (unsigned char)name[k];
+        if (c <= 0x20u || c >= 0x7Fu) {
+            return false;
+        }
+    }
+    return k >= 1u && k < PROTO_LOG_IFNAME;
+}
+
+static bool frame_ok(const proto_log_frame_t *f)
+{
+    if (f->ts_nsec >= 1000000000u || (f->ts_digits != 6u && f->ts_digits != 9u) ||
+        (f->ts_digits == 6u && f->ts_nsec % 1000u != 0u) || !iface_ok(f->iface)) {
+        return false;
+    }
+    if (f->dir != 0 && f->dir != 'R' && f->dir != 'T') {
+        return false;
+    }
+    if ((f->flags & ~(PROTO_LOG_EXT | PROTO_LOG_RTR | PROTO_LOG_ERR | PROTO_LOG_FD)) != 0u) {
+        return false;
+    }
+    bool ext = (f->flags & PROTO_LOG_EXT) != 0u;
+    bool err = (f->flags & PROTO_LOG_ERR) != 0u;
+    bool fd = (f->flags & PROTO_LOG_FD) != 0u;
+    bool rtr = (f->flags & PROTO_LOG_RTR) != 0u;
+    if ((ext && err) || (fd && (err || rtr))) {
+        return false;
+    }
+    if (f->id > ((ext || err) ? PROTO_LOG_CAN_EFF_MASK : 0x7FFu)) {
+        return false;
+    }
+    if (fd ? (!fd_len_ok(f->len) || f->fd_flags > 0xFu) : (f->len > 8u || f->fd_flags != 0u)) {
+        return false;
+    }
+    if (f->len8_dlc != 0u && (fd || f->len != 8u || f->len8_dlc < 9u || f->len8_dlc > 15u)) {
+        return false;
+    }
+    return true;
+}
+
+/* Writes the decimal digits of v at p; returns the count. */
+static size_t put_u64(char *p, uint64_t v)
+{
+    char tmp[20];
+    size_t k = 0;
+    do {
+        tmp[k++] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0u && k < sizeof tmp);
+    for (size_t j = 0; j < k; j++) {
+        p[j] = tmp[k - 1u - j];
+    }
+    return k;
 }
 
 size_t proto_log_format(const proto_log_frame_t *f, char *buf, size_t size)
 {
-    (void)f;
-    (void)buf;
-    (void)size;
-    return 0;
+    /* the longest line: 20 + 1 + 9 + 4 + 15 + 1 + 8 + 3 + 128 + 2 + 2 + NUL < 200 */
+    char line[256];
+    if (f == NULL || buf == NULL || !frame_ok(f)) {
+        return 0;
+    }
+    size_t n = 0;
+    line[n++] = '(';
+    n += put_u64(line + n, f->ts_sec);
+    line[n++] = '.';
+    uint32_t frac = f->ts_digits == 6u ? f->ts_nsec / 1000u : f->ts_nsec;
+    for (size_t k = f->ts_digits; k > 0u; k--) {
+        line[n + k - 1u] = (char)('0' + (int)(frac % 10u));
+        frac /= 10u;
+    }
+    n += f->ts_digits;
+    line[n++] = ')';
+    line[n++] = ' ';
+    size_t il = strlen(f->iface);
+    memcpy(line + n, f->iface, il);
+    n += il;
+    line[n++] = ' ';
+    uint32_t id = f->id;
+    unsigned digits = 3u;
+    if ((f->flags & PROTO_LOG_ERR) != 0u) {
+        id |= PROTO_LOG_CAN_ERR_FLAG;
+        digits = 8u;
+    } else if ((f->flags & PROTO_LOG_EXT) != 0u) {
+        digits = 8u;
+    }
+    for (unsigned k = digits; k > 0u; k--) {
+        line[n + k - 1u] = hex_upper[id & 0xFu];
+        id >>= 4;
+    }
+    n += digits;
+    line[n++] = '#';
+    if ((f->flags & PROTO_LOG_RTR) != 0u) {
+        line[n++] = 'R';
+        if (f->len != 0u) {
+            line[n++] = (char)('0' + f->len);
+        }
+    } else {
+        if ((f->flags & PROTO_LOG_FD) != 0u) {
+            line[n++] = '#';
+            line[n++] = hex_upper[f->fd_flags & 0xFu];
+        }
+        for (uint8_t k = 0; k < f->len; k++) {
+            line[n++] = hex_upper[f->data[k] >> 4];
+            line[n++] = hex_upper[f->data[k] & 0xFu];
+        }
+    }
+    if (f->len8_dlc != 0u) {
+        line[n++] = '_';
+        line[n++] = hex_upper[f->len8_dlc & 0xFu];
+    }
+    if (f->dir != 0) {
+        line[n++] = ' ';
+        line[n++] = f->dir;
+    }
+    line[n++] = '\n';
+    if (n + 1u > size) {
+        return 0;
+    }
+    memcpy(buf, line, n);
+    buf[n] = '\0';
+    return n;
 }
 
 void proto_log_from_frame(const proto_frame_t *f, uint64_t ts_sec, uint32_t ts_nsec,
                           const char *iface, proto_log_frame_t *out)
 {
-    (void)f;
-    (void)ts_sec;
-    (void)ts_nsec;
-    (void)iface;
-    memset(out, 0, sizeof *out);
+    if (f == NULL || out == NULL) {
+        return;
+    }
+    proto_log_frame_t l;
+    memset(&l, 0, sizeof l);
+    l.ts_sec = ts_sec;
+    l.ts_nsec = ts_nsec;
+    l.ts_digits = ts_nsec % 1000u == 0u ? 6u : 9u;
+    if (iface != NULL) {
+        size_t k = 0;
+        while (k < PROTO_LOG_IFNAME - 1u && iface[k] != '\0') {
+            l.iface[k] = iface[k];
+            k++;
+        }
+    }
+    l.id = f->id;
+    if ((f->flags & PROTO_FRAME_EXT) != 0u) {
+        l.flags |= PROTO_LOG_EXT;
+    }
+    if ((f->flags & PROTO_FRAME_RTR) != 0u) {
+        l.flags |= PROTO_LOG_RTR;
+    }
+    if ((f->flags & PROTO_FRAME_ERR) != 0u) {
+        l.flags = (uint8_t)((l.flags & ~PROTO_LOG_EXT) | PROTO_LOG_ERR);
+    }
+    l.len = f->len > 8u ? 8u : f->len;
+    if ((l.flags & PROTO_LOG_RTR) == 0u) {
+        memcpy(l.data, f->data, l.len);
+    }
+    *out = l;
 }
 
 bool proto_log_to_frame(const proto_log_frame_t *l, proto_frame_t *out)
 {
-    (void)l;
-    (void)out;
-    return false;
+    if (l == NULL || out == NULL || (l->flags & PROTO_LOG_FD) != 0u || l->len > 8u) {
+        return false;
+    }
+    proto_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.id = l->id;
+    f.len = l->len;
+    if ((l->flags & PROTO_LOG_EXT) != 0u) {
+        f.flags |= PROTO_FRAME_EXT;
+    }
+    if ((l->flags & PROTO_LOG_RTR) != 0u) {
+        f.flags |= PROTO_FRAME_RTR;
+    }
+    if ((l->flags & PROTO_LOG_ERR) != 0u) {
+        f.flags |= PROTO_FRAME_ERR;
+    }
+    if ((l->flags & PROTO_LOG_RTR) == 0u) {
+        memcpy(f.data, l->data, l->len);
+    }
+    *out = f;
+    return true;
 }

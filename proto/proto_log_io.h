@@ -14,7 +14,7 @@
 /* What the reader does with a bad line. */
 typedef enum proto_log_policy {
     PROTO_LOG_STOP = 0, /* return an error at the first bad line */
-    PROTO_LOG_SKIP_BAD  /* count it, remember the first error, go on */
+    PROTO_LOG_SKIP_BAD  /* count it, keep its description in err_*, go on */
 } proto_log_policy_t;
 
 typedef struct proto_log_reader {
@@ -25,17 +25,21 @@ typedef struct proto_log_reader {
     uint64_t frames;  /* frames returned */
     uint64_t skipped; /* blank and DROPCOUNT lines */
     uint64_t bad;     /* refused lines */
-    int io_error;     /* errno-like flag: a read error happened */
-    /* the first (SKIP_BAD) or the stopping (STOP) error */
+    int io_error;     /* a read error happened */
+    int stopped;      /* STOP policy: a bad line ended the reading */
+    /* the last refused line (the stopping one with STOP) */
     proto_log_status_t err_status;
     uint64_t err_line;
     size_t err_col;
     char err_text[160]; /* "file:line:col: reason" */
+    /* optional, called for every refused line (SKIP_BAD and STOP) with err_* describing it */
+    void (*on_bad)(void *ctx, const struct proto_log_reader *r);
+    void *on_bad_ctx;
     /* private */
     size_t pos, fill;
     int eof;
+    int overlong; /* discarding the rest of a line longer than PROTO_LOG_LINE_MAX */
     char block[PROTO_LOG_IO_BLOCK];
-    char line[PROTO_LOG_LINE_MAX + 1];
 } proto_log_reader_t;
 
 /* Prepares r to read fp; name is kept by pointer for messages. */

@@ -1,0 +1,393 @@
+/* The message table's invariants, and pack/unpack of every message at the edges of every
+ * range: what packs comes back, what is out of range or malformed is refused untouched. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <string.h>
+
+#include "legproto.h"
+
+static uint64_t mask_of(uint8_t len)
+{
+    return len >= 64u ? ~(uint64_t)0 : (((uint64_t)1 << len) - 1u);
+}
+
+/* Table: ids, lengths, signal placement and ranges are consistent. */
+static void test_table_invariants(void **state)
+{
+    (void)state;
+    assert_int_equal(proto_msg_count(), 10);
+    int prev_fc = -1;
+    for (size_t i = 0; i < proto_msg_count(); i++) {
+        const proto_msg_desc_t *d = proto_msg_at(i);
+        assert_non_null(d);
+        assert_true((int)d->fc > prev_fc); /* id order = priority order */
+        prev_fc = (int)d->fc;
+        assert_true(d->fc < PROTO_FC_COUNT);
+        assert_true(d->dlc >= 1u && d->dlc <= 8u);
+        assert_true(proto_msg_by_fc((uint8_t)d->fc) == d);
+        assert_true(proto_msg_by_id(PROTO_ID(d->fc, 5)) == d);
+        assert_true(d->struct_size <= sizeof(((proto_msg_t *)0)->u));
+        uint64_t used = 0;
+        for (uint8_t k = 0; k < d->signal_count; k++) {
+            const proto_signal_desc_t *s = &d->signals[k];
+            assert_true(s->bit_len >= 1u && s->bit_len <= 32u);
+            assert_true((unsigned)s->start_bit + s->bit_len <= 8u * d->dlc);
+            uint64_t m = mask_of(s->bit_len) << s->start_bit;
+            if ((used & m) != 0u) {
+                fail_msg("%s.%s overlaps another signal", d->name, s->name);
+            }
+            used |= m;
+            assert_true(s->raw_min <= s->raw_max);
+            int64_t lo = s->is_signed ? -(int64_t)((uint64_t)1 << (s->bit_len - 1u)) : 0;
+            int64_t hi = s->is_signed ? (int64_t)((uint64_t)1 << (s->bit_len - 1u)) - 1
+                                      : (int64_t)mask_of(s->bit_len);
+            assert_true(s->raw_min >= lo && s->raw_max <= hi);
+            assert_non_null(s->unit);
+            assert_non_null(s->comment);
+            if (s->ctype == PROTO_CT_F32) {
+                assert_true(s->unit[0] != '\0'); /* every scaled signal has a unit */
+                assert_true(s->scale > 0.0f);
+            } else {
+                assert_float_equal(s->scale, 1.0f, 0.0f);
+                assert_float_equal(s->offset, 0.0f, 0.0f);
+            }
+        }
+    }
+    /* unassigned function codes are unknown */
+    assert_null(proto_msg_by_fc(0x9));
+    assert_null(proto_msg_by_fc(0xF));
+    assert_null(proto_msg_by_id(0x800));
+    /* the numbers fixed for everyone */
+    assert_int_equal(PROTO_ID(PROTO_FC_GAIT_CLOCK, 0), 0x080);
+    assert_int_equal(PROTO_ID(PROTO_FC_LEG_STATE, 3), 0x283);
+    assert_int_equal(PROTO_ID(PROTO_FC_HEARTBEAT, 127), 0x77F);
+    for (size_t t = 0; t < proto_value_table_count(); t++) {
+        const proto_value_table_t *vt = proto_value_table_at(t);
+        assert_non_null(vt);
+        for (uint8_t a = 0; a < vt->count; a++) {
+            for (uint8_t b = (uint8_t)(a + 1u); b < vt->count; b++) {
+                assert_int_not_equal(vt->entries[a].value, vt->entries[b].value);
+            }
+        }
+    }
+    assert_string_equal(proto_value_name(proto_msg_by_fc(1)->signals[3].values, 6),
+                        "TRANSVERSE_GALLOP");
+    assert_null(proto_value_name(proto_msg_by_fc(1)->signals[3].values, 99));
+}
+
+/* Builds a frame of message d whose signals hold the given raw choice: 0 min, 1 max, 2 mid. */
+static proto_frame_t frame_with(const proto_msg_desc_t *d, uint8_t node, int choice)
+{
+    proto_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.id = PROTO_ID(d->fc, node);
+    f.len = d->dlc;
+    uint64_t w = 0;
+    for (uint8_t k = 0; k < d->signal_count; k++) {
+        const proto_signal_desc_t *s = &d->signals[k];
+        int64_t raw = choice == 0 ? s->raw_min : choice == 1 ? s->raw_max
+                                                             : (s->raw_min + s->raw_max) / 2;
+        uint64_t u = (uint64_t)raw & mask_of(s->bit_len);
+        w |= u << s->start_bit;
+    }
+    for (uint8_t b = 0; b < f.len && b < 8u; b++) {
+        f.data[b] = (uint8_t)(w >> (8u * b));
+    }
+    return f;
+}
+
+static uint8_t legal_node(const proto_msg_desc_t *d)
+{
+    return d->nodes == PROTO_NODES_BROADCAST ? 0u : 7u;
+}
+
+/* Every message at min, max and mid of every range: unpack then pack gives the same bytes. */
+static void test_edges_round_trip(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < proto_msg_count(); i++) {
+        const proto_msg_desc_t *d = proto_msg_at(i);
+        for (int choice = 0; choice < 3; choice++) {
+            proto_frame_t f = frame_with(d, legal_node(d), choice);
+            proto_msg_t m;
+            memset(&m, 0, sizeof m);
+            proto_status_t st = proto_decode(&f, &m);
+            if (st != PROTO_OK) {
+                fail_msg("%s choice %d: %s", d->name, choice, proto_status_name(st));
+            }
+            assert_int_equal(m.fc, d->fc);
+            assert_int_equal(m.node, legal_node(d));
+            proto_frame_t g;
+            memset(&g, 0xAA, sizeof g);
+            assert_int_equal(proto_encode(&m, &g), PROTO_OK);
+            assert_int_equal(g.id, f.id);
+            assert_int_equal(g.len, f.len);
+            assert_int_equal(g.flags, 0);
+            assert_memory_equal(g.data, f.data, sizeof f.data);
+        }
+    }
+}
+
+/* One past each edge is refused by unpack (where the bits can hold it) and by pack. */
+static void test_out_of_range_refused(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < proto_msg_count(); i++) {
+        const proto_msg_desc_t *d = proto_msg_at(i);
+        for (uint8_t k = 0; k < d->signal_count; k++) {
+            const proto_signal_desc_t *s = &d->signals[k];
+            int64_t lo = s->is_signed ? -(int64_t)((uint64_t)1 << (s->bit_len - 1u)) : 0;
+            int64_t hi = s->is_signed ? (int64_t)((uint64_t)1 << (s->bit_len - 1u)) - 1
+                                      : (int64_t)mask_of(s->bit_len);
+            for (int side = 0; side < 2; side++) {
+                int64_t raw = side == 0 ? s->raw_min - 1 : s->raw_max + 1;
+                if (raw < lo || raw > hi) {
+                    continue; /* the field cannot hold it */
+                }
+                proto_frame_t f = frame_with(d, legal_node(d), 2);
+                uint64_t w = 0;
+                for (uint8_t b = 0; b < f.len && b < 8u; b++) {
+                    w |= (uint64_t)f.data[b] << (8u * b);
+                }
+                w &= ~(mask_of(s->bit_len) << s->start_bit);
+                w |= ((uint64_t)raw & mask_of(s->bit_len)) << s->start_bit;
+                for (uint8_t b = 0; b < f.len && b < 8u; b++) {
+                    f.data[b] = (uint8_t)(w >> (8u * b));
+                }
+                proto_msg_t m;
+                memset(&m, 0x5A, sizeof m);
+                proto_msg_t before = m;
+                if (proto_decode(&f, &m) != PROTO_E_RANGE) {
+                    fail_msg("%s.%s raw %lld accepted", d->name, s->name, (long long)raw);
+                }
+                assert_memory_equal(&m, &before, sizeof m);
+            }
+        }
+    }
+    /* pack side, physical values */
+    proto_gait_clock_t gc = {0.5f, 20.0f, 1, PROTO_GAIT_TROT, PROTO_CLOCK_RUN};
+    proto_frame_t f;
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_OK);
+    gc.phase_rate = 20.001f;
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_E_RANGE);
+    gc.phase_rate = -0.001f;
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_E_RANGE);
+    gc.phase_rate = 1.0f;
+    gc.gait = 19;
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_E_RANGE);
+    gc.gait = 18;
+    gc.mode = 2;
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_E_RANGE);
+    gc.mode = 0;
+    gc.phase = -0.1f;
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_E_RANGE);
+    gc.phase = 1.5f;
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_E_RANGE);
+    proto_motion_t mo = {10.0f, -10.0f, 10.0f, 1.275f, 0.51f};
+    assert_int_equal(proto_pack_motion(&mo, &f), PROTO_OK);
+    mo.vx = 10.002f;
+    assert_int_equal(proto_pack_motion(&mo, &f), PROTO_E_RANGE);
+    mo.vx = 1e30f;
+    assert_int_equal(proto_pack_motion(&mo, &f), PROTO_E_RANGE);
+    mo.vx = -1e30f;
+    assert_int_equal(proto_pack_motion(&mo, &f), PROTO_E_RANGE);
+    proto_node_cmd_t nc = {0};
+    assert_int_equal(proto_pack_node_cmd(1, &nc, &f), PROTO_E_RANGE);
+    nc.command = 5;
+    assert_int_equal(proto_pack_node_cmd(1, &nc, &f), PROTO_E_RANGE);
+    proto_leg_state_t ls = {{3.1416f, -3.1416f, 0.0f}, 6, 1, 5, 0xFF};
+    assert_int_equal(proto_pack_leg_state(1, &ls, &f), PROTO_OK);
+    ls.joint[1] = -3.1418f;
+    assert_int_equal(proto_pack_leg_state(1, &ls, &f), PROTO_E_RANGE);
+    ls.joint[1] = 0.0f;
+    ls.state = 7;
+    assert_int_equal(proto_pack_leg_state(1, &ls, &f), PROTO_E_RANGE);
+    ls.state = 0;
+    ls.ik_status = 6;
+    assert_int_equal(proto_pack_leg_state(1, &ls, &f), PROTO_E_RANGE);
+    proto_param_resp_t pr = {0, 3, 0, 0, 0, {0}};
+    assert_int_equal(proto_pack_param_resp(1, &pr, &f), PROTO_E_RANGE);
+    pr.type = 2;
+    pr.status = 9;
+    assert_int_equal(proto_pack_param_resp(1, &pr, &f), PROTO_E_RANGE);
+}
+
+/* NaN and Inf never reach the bus. */
+static void test_not_finite_refused(void **state)
+{
+    (void)state;
+    proto_frame_t f;
+    memset(&f, 0x33, sizeof f);
+    proto_frame_t before = f;
+    float inf = 1e30f * 1e30f;
+    float nan = inf - inf;
+    proto_motion_t mo = {0};
+    mo.yaw_rate = nan;
+    assert_int_equal(proto_pack_motion(&mo, &f), PROTO_E_NOT_FINITE);
+    mo.yaw_rate = inf;
+    assert_int_equal(proto_pack_motion(&mo, &f), PROTO_E_NOT_FINITE);
+    proto_foot_t ft = {0.1f, 0.2f, -inf, 0, 0.0f};
+    assert_int_equal(proto_pack_foot(1, &ft, &f), PROTO_E_NOT_FINITE);
+    assert_memory_equal(&f, &before, sizeof f);
+    /* PARAM values are bits: a NaN float travels, the node answers NOT_FINITE */
+    proto_param_req_t rq = {PROTO_PARAM_WRITE, PROTO_PTYPE_F32, 9, 12, {0}};
+    rq.value.f32 = nan;
+    assert_int_equal(proto_pack_param_req(3, &rq, &f), PROTO_OK);
+    proto_param_req_t back;
+    assert_int_equal(proto_unpack_param_req(&f, &back), PROTO_OK);
+    assert_int_equal(back.value.u32, rq.value.u32);
+}
+
+/* Wrong length, flags, id, node and reserved bits are refused and leave the output alone. */
+static void test_malformed_refused(void **state)
+{
+    (void)state;
+    proto_heartbeat_t hb = {PROTO_STATE_WALKING, PROTO_ERR_CLOCK, 1000, 3, 2, 77};
+    proto_frame_t f;
+    assert_int_equal(proto_pack_heartbeat(9, &hb, &f), PROTO_OK);
+    assert_int_equal(f.id, 0x709);
+    assert_int_equal(f.len, 8);
+    const uint8_t expect[8] = {3, 0x20, 0xE8, 0x03, 3, 0, 2, 77};
+    assert_memory_equal(f.data, expect, 8);
+    proto_heartbeat_t out;
+    memset(&out, 0x11, sizeof out);
+    proto_heartbeat_t untouched = out;
+    proto_frame_t g = f;
+    g.len = 7;
+    assert_int_equal(proto_unpack_heartbeat(&g, &out), PROTO_E_LENGTH);
+    g.len = 0;
+    assert_int_equal(proto_unpack_heartbeat(&g, &out), PROTO_E_LENGTH);
+    g = f;
+    g.flags = PROTO_FRAME_RTR;
+    assert_int_equal(proto_unpack_heartbeat(&g, &out), PROTO_E_FLAGS);
+    g.flags = PROTO_FRAME_EXT;
+    assert_int_equal(proto_unpack_heartbeat(&g, &out), PROTO_E_FLAGS);
+    g.flags = PROTO_FRAME_ERR;
+    assert_int_equal(proto_unpack_heartbeat(&g, &out), PROTO_E_FLAGS);
+    g = f;
+    g.id = 0x700; /* heartbeat from node 0 */
+    assert_int_equal(proto_unpack_heartbeat(&g, &out), PROTO_E_NODE);
+    g.id = 0x289;
+    assert_int_equal(proto_unpack_heartbeat(&g, &out), PROTO_E_WRONG_ID);
+    g.id = 0x1709;
+    assert_int_equal(proto_unpack_heartbeat(&g, &out), PROTO_E_WRONG_ID);
+    g = f;
+    g.data[0] = 7; /* state 7 */
+    assert_int_equal(proto_unpack_heartbeat(&g, &out), PROTO_E_RANGE);
+    assert_memory_equal(&out, &untouched, sizeof out);
+    assert_int_equal(proto_unpack_heartbeat(&f, &out), PROTO_OK);
+    assert_memory_equal(&out, &hb, sizeof out);
+
+    /* reserved bits: PARAM_REQ has 4 spare bits in byte 0; EMCY is 6 bytes long */
+    proto_param_req_t rq = {PROTO_PARAM_READ, PROTO_PTYPE_U32, 1, 2, {0}};
+    assert_int_equal(proto_pack_param_req(4, &rq, &f), PROTO_OK);
+    f.data[0] |= 0x10u;
+    proto_param_req_t rqo;
+    assert_int_equal(proto_unpack_param_req(&f, &rqo), PROTO_E_RESERVED);
+    /* broadcast-only messages from a node, leg messages from node 0 */
+    proto_gait_clock_t gc = {0.25f, 1.0f, 5, 1, 1};
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_OK);
+    f.id = PROTO_ID(PROTO_FC_GAIT_CLOCK, 3);
+    assert_int_equal(proto_unpack_gait_clock(&f, &gc), PROTO_E_NODE);
+    proto_emcy_t em = {PROTO_FAULT_CLOCK_LOST, PROTO_EMCY_SET, PROTO_ERR_CLOCK, 4, 0};
+    assert_int_equal(proto_pack_emcy(0, &em, &f), PROTO_E_NODE);
+    assert_int_equal(proto_pack_emcy(128, &em, &f), PROTO_E_NODE);
+    assert_int_equal(proto_pack_emcy(127, &em, &f), PROTO_OK);
+    assert_int_equal(f.len, 6);
+    /* unknown function code, and the NULL guards */
+    proto_msg_t m;
+    f.id = PROTO_ID(0x9, 1);
+    assert_int_equal(proto_decode(&f, &m), PROTO_E_UNKNOWN_ID);
+    assert_int_equal(proto_decode(NULL, &m), PROTO_E_NULL);
+    assert_int_equal(proto_pack_emcy(1, NULL, &f), PROTO_E_NULL);
+    assert_int_equal(proto_unpack_emcy(&f, NULL), PROTO_E_NULL);
+    m.fc = (proto_fc_t)0x9;
+    assert_int_equal(proto_encode(&m, &f), PROTO_E_UNKNOWN_ID);
+}
+
+/* Physical values come back within half a step; the byte layout is little-endian. */
+static void test_values_and_layout(void **state)
+{
+    (void)state;
+    proto_frame_t f;
+    proto_gait_clock_t gc = {0.999f, 2.5f, 0xBEEF, PROTO_GAIT_TRIPOD, PROTO_CLOCK_RUN};
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_OK);
+    assert_int_equal(f.id, 0x080);
+    assert_int_equal(f.data[2] | (f.data[3] << 8), 2500);
+    assert_int_equal(f.data[4], 0xEF);
+    assert_int_equal(f.data[5], 0xBE);
+    assert_int_equal(f.data[6], 12);
+    proto_gait_clock_t back;
+    assert_int_equal(proto_unpack_gait_clock(&f, &back), PROTO_OK);
+    assert_float_equal(back.phase, 0.999f, 0.5f / 65536.0f + 1e-7f);
+    assert_float_equal(back.phase_rate, 2.5f, 1e-6f);
+    assert_int_equal(back.seq, 0xBEEF);
+    /* a phase just below 1 rounds to the next cycle's 0, not out of range */
+    gc.phase = 0.9999999f;
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_OK);
+    assert_int_equal(f.data[0] | (f.data[1] << 8), 0);
+
+    proto_motion_t mo = {-1.234f, 0.5f, -0.001f, 0.42f, 0.08f};
+    assert_int_equal(proto_pack_motion(&mo, &f), PROTO_OK);
+    assert_int_equal((int16_t)(f.data[0] | (f.data[1] << 8)), -1234);
+    assert_int_equal((int16_t)(f.data[4] | (f.data[5] << 8)), -1);
+    assert_int_equal(f.data[6], 84);
+    assert_int_equal(f.data[7], 40);
+    proto_motion_t mb;
+    assert_int_equal(proto_unpack_motion(&f, &mb), PROTO_OK);
+    assert_float_equal(mb.vx, -1.234f, 1e-6f);
+    assert_float_equal(mb.body_height, 0.42f, 1e-6f);
+
+    proto_leg_state_t ls = {{0.5f, -1.0f, 2.0f}, PROTO_STATE_WALKING, PROTO_STAGE_TRANSFER,
+                            PROTO_IK_CLAMPED_FAR, PROTO_LEGF_CLAMP_J2 | PROTO_LEGF_FOOT_CLAMPED};
+    assert_int_equal(proto_pack_leg_state(2, &ls, &f), PROTO_OK);
+    assert_int_equal(f.data[6], 3 | (1 << 4) | (1 << 5));
+    assert_int_equal(f.data[7], 0x0C);
+    proto_leg_state_t lb;
+    assert_int_equal(proto_unpack_leg_state(&f, &lb), PROTO_OK);
+    assert_float_equal(lb.joint[2], 2.0f, 1e-6f);
+    assert_int_equal(lb.ik_status, PROTO_IK_CLAMPED_FAR);
+
+    proto_param_resp_t pr = {PROTO_PARAM_WRITE, PROTO_PTYPE_I32, PROTO_PST_OUT_OF_RANGE, 200,
+                             0x1234, {0}};
+    pr.value.i32 = -5;
+    assert_int_equal(proto_pack_param_resp(12, &pr, &f), PROTO_OK);
+    assert_int_equal(f.id, 0x40C);
+    assert_int_equal(f.data[0], 1 | (1 << 2) | (3 << 4));
+    assert_int_equal(f.data[2], 0x34);
+    assert_int_equal(f.data[7], 0xFF);
+    proto_param_resp_t pb;
+    assert_int_equal(proto_unpack_param_resp(&f, &pb), PROTO_OK);
+    assert_int_equal(pb.value.i32, -5);
+    assert_int_equal(pb.status, PROTO_PST_OUT_OF_RANGE);
+
+    proto_estop_t es = {PROTO_ESTOP_NODE};
+    assert_int_equal(proto_pack_estop(0, &es, &f), PROTO_OK);
+    assert_int_equal(f.id, 0);
+    assert_int_equal(f.len, 1);
+    assert_int_equal(proto_pack_estop(6, &es, &f), PROTO_OK);
+    assert_int_equal(f.id, 6);
+    proto_node_cmd_t nc = {PROTO_CMD_CLEAR_FAULT};
+    assert_int_equal(proto_pack_node_cmd(0, &nc, &f), PROTO_OK);
+    assert_int_equal(f.id, 0x180);
+    proto_foot_t ft = {0.1234f, -0.05f, -0.3f, PROTO_STAGE_SUPPORT, 0.75f};
+    assert_int_equal(proto_pack_foot(4, &ft, &f), PROTO_OK);
+    assert_int_equal(f.data[7], 192);
+    proto_foot_t fb;
+    assert_int_equal(proto_unpack_foot(&f, &fb), PROTO_OK);
+    assert_float_equal(fb.z, -0.3f, 0.00005f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_table_invariants),  cmocka_unit_test(test_edges_round_trip),
+        cmocka_unit_test(test_out_of_range_refused), cmocka_unit_test(test_not_finite_refused),
+        cmocka_unit_test(test_malformed_refused), cmocka_unit_test(test_values_and_layout),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -10,3 +10,11 @@ add_test(NAME test_proto_dbc
          COMMAND ${CMAKE_COMMAND} -E compare_files ${LEG_DBC} ${PROJECT_SOURCE_DIR}/proto/legnode.dbc)
 add_test(NAME test_proto_readme COMMAND protogen readme ${PROJECT_SOURCE_DIR}/proto/README.md)
 set_tests_properties(test_proto_dbc test_proto_readme PROPERTIES LABELS unit)
+
+# Interop with the real tools: python-can 4.1 (Debian python3-can) and can-utils log2asc.
+add_executable(logtool logtool.c)
+target_link_libraries(logtool PRIVATE legproto_host)
+add_test(NAME test_proto_interop
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop.py $<TARGET_FILE:logtool>
+                 ${CMAKE_CURRENT_BINARY_DIR}/interop)
+set_tests_properties(test_proto_interop PROPERTIES LABELS unit TIMEOUT 300)

@@ -1,0 +1,155 @@
+/* Test helper for the interop tests and the benchmark.
+ *   logtool gen N SEED [full|python|asc]  writes N random frames with this writer to stdout
+ *       full: every feature; python: what python-can 4.1 can read back (no len8_dlc, FD flags
+ *       0-9, error classes with CAN_ERR_BUSERROR); asc: 6-decimal timestamps (log2asc 2020.11
+ *       reads the fraction as microseconds)
+ *   logtool dump FILE  reads FILE with this reader and prints one normalised line per frame:
+ *       sec.nsec iface id flags fd_flags len len8_dlc dir data
+ * Exit: 0 ok, 1 a bad line (dump), 2 usage. */
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "proto_log_io.h"
+
+static uint64_t rng_state;
+
+static uint32_t rnd(void)
+{
+    /* xorshift64* */
+    rng_state ^= rng_state >> 12;
+    rng_state ^= rng_state << 25;
+    rng_state ^= rng_state >> 27;
+    return (uint32_t)((rng_state * 2685821657736338717ull) >> 32);
+}
+
+static const uint8_t fd_lens[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64};
+
+/* A random valid frame; profile narrows it to what a peer tool can represent. */
+static void random_frame(proto_log_frame_t *f, uint64_t i, const char *profile)
+{
+    bool python = strcmp(profile, "python") == 0;
+    bool asc = strcmp(profile, "asc") == 0;
+    memset(f, 0, sizeof *f);
+    f->ts_sec = 1700000000u + i / 1000u;
+    f->ts_digits = (!asc && rnd() % 4u == 0u) ? 9u : 6u;
+    f->ts_nsec = (uint32_t)(i % 1000u) * 1000000u + (rnd() % 1000u) * 1000u;
+    if (f->ts_digits == 9u) {
+        f->ts_nsec += rnd() % 1000u;
+    }
+    static const char *ifaces[] = {"can0", "vcan0", "can1", "slcan12"};
+    strcpy(f->iface, ifaces[rnd() % 4u]);
+    uint32_t kind = rnd() % 16u;
+    if (kind < 7u) { /* classic 11-bit */
+        f->id = rnd() & 0x7FFu;
+    } else if (kind < 10u) { /* classic 29-bit */
+        f->id = rnd() & PROTO_LOG_CAN_EFF_MASK;
+        f->flags = PROTO_LOG_EXT;
+    } else if (kind < 12u) { /* remote */
+        f->flags = PROTO_LOG_RTR;
+        if (rnd() % 2u != 0u) {
+            f->flags |= PROTO_LOG_EXT;
+            f->id = rnd() & PROTO_LOG_CAN_EFF_MASK;
+        } else {
+            f->id = rnd() & 0x7FFu;
+        }
+        f->len = (uint8_t)(rnd() % 9u);
+    } else if (kind < 15u) { /* FD */
+        f->flags = PROTO_LOG_FD;
+        if (rnd() % 2u != 0u) {
+            f->flags |= PROTO_LOG_EXT;
+            f->id = rnd() & PROTO_LOG_CAN_EFF_MASK;
+        } else {
+            f->id = rnd() & 0x7FFu;
+        }
+        f->fd_flags = (uint8_t)(rnd() % (python ? 8u : 16u));
+        f->len = fd_lens[rnd() % 16u];
+    } else { /* error frame */
+        f->flags = PROTO_LOG_ERR;
+        f->id = rnd() & 0x1FFu;
+        if (python) {
+            f->id |= 0x80u;
+        }
+        f->len = 8;
+    }
+    if ((f->flags & (PROTO_LOG_RTR | PROTO_LOG_FD | PROTO_LOG_ERR)) == 0u) {
+        f->len = (uint8_t)(rnd() % 9u);
+        if (f->len == 8u && !python && rnd() % 8u == 0u) {
+            f->len8_dlc = (uint8_t)(9u + rnd() % 7u);
+        }
+    }
+    if ((f->flags & PROTO_LOG_RTR) == 0u) {
+        for (uint8_t k = 0; k < f->len; k++) {
+            f->data[k] = (uint8_t)rnd();
+        }
+    }
+    uint32_t d = rnd() % 3u;
+    f->dir = d == 0u ? 0 : d == 1u ? 'R' : 'T';
+    if ((f->flags & PROTO_LOG_ERR) != 0u && python) {
+        f->dir = 0; /* python-can writes error frames without a direction */
+    }
+}
+
+static int gen(uint64_t n, uint64_t seed, const char *profile)
+{
+    rng_state = seed * 0x9E3779B97F4A7C15ull + 1u;
+    static char buf[1u << 16];
+    (void)setvbuf(stdout, buf, _IOFBF, sizeof buf);
+    proto_log_frame_t f;
+    for (uint64_t i = 0; i < n; i++) {
+        random_frame(&f, i, profile);
+        if (proto_log_write(stdout, &f) != 0) {
+            fprintf(stderr, "logtool: frame %" PRIu64 " not written\n", i);
+            return 1;
+        }
+    }
+    return fflush(stdout) == 0 ? 0 : 1;
+}
+
+static int dump(const char *path)
+{
+    FILE *fp = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+    if (fp == NULL) {
+        perror(path);
+        return 2;
+    }
+    static proto_log_reader_t r;
+    proto_log_reader_init(&r, fp, path, PROTO_LOG_STOP);
+    proto_log_frame_t f;
+    int rc;
+    while ((rc = proto_log_read(&r, &f)) == 1) {
+        printf("%" PRIu64 ".%09u %s %X %s%s%s%s %X %u %u %c ", f.ts_sec, (unsigned)f.ts_nsec,
+               f.iface, (unsigned)f.id, (f.flags & PROTO_LOG_EXT) ? "E" : "",
+               (f.flags & PROTO_LOG_RTR) ? "R" : "", (f.flags & PROTO_LOG_ERR) ? "X" : "",
+               (f.flags & PROTO_LOG_FD) ? "F" : "", (unsigned)f.fd_flags, (unsigned)f.len,
+               (unsigned)f.len8_dlc, f.dir != 0 ? f.dir : '-');
+        if ((f.flags & PROTO_LOG_RTR) == 0u) {
+            for (uint8_t k = 0; k < f.len; k++) {
+                printf("%02X", f.data[k]);
+            }
+        }
+        putchar('\n');
+    }
+    if (fp != stdin) {
+        (void)fclose(fp);
+    }
+    if (rc < 0) {
+        fprintf(stderr, "%s\n", r.err_text);
+        return 1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc >= 4 && strcmp(argv[1], "gen") == 0) {
+        return gen(strtoull(argv[2], NULL, 10), strtoull(argv[3], NULL, 10),
+                   argc >= 5 ? argv[4] : "full");
+    }
+    if (argc == 3 && strcmp(argv[1], "dump") == 0) {
+        return dump(argv[2]);
+    }
+    fprintf(stderr, "usage: logtool gen N SEED [full|python|asc] | logtool dump FILE\n");
+    return 2;
+}

@@ -221,19 +221,28 @@ proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame
     const char *s = line;
     size_t n = len;
     bool blank = true;
+    size_t tab = 0; /* 1-based column of the first tab, 0 when none */
     for (size_t k = 0; k < n; k++) {
         unsigned char c = (unsigned char)s[k];
-        if (c == ' ' || c == '\t') {
+        if (c == ' ') {
+            continue;
+        }
+        if (c == '\t') {
+            tab = tab == 0u ? k + 1u : tab;
             continue;
         }
         blank = false;
         if (c < 0x20u || c >= 0x7Fu) {
-            *col = k + 1u;
+            *col = tab != 0u && tab < k + 1u ? tab : k + 1u;
             return PROTO_LOG_E_CHAR;
         }
     }
     if (blank || starts_with(s, n, "DROPCOUNT")) {
-        return PROTO_LOG_SKIP;
+        return PROTO_LOG_SKIP; /* blank: spaces and tabs only */
+    }
+    if (tab != 0u) {
+        *col = tab;
+        return PROTO_LOG_E_CHAR;
     }
 
     proto_log_frame_t f;
@@ -295,7 +304,7 @@ proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame
     i++;
     start = i;
     while (i < n && s[i] != ' ') {
-        if (s[i] == '\t' || i - start >= PROTO_LOG_IFNAME - 1u) {
+        if (i - start >= PROTO_LOG_IFNAME - 1u) {
             *col = i + 1u;
             return PROTO_LOG_E_IFACE;
         }

@@ -18,3 +18,9 @@ add_test(NAME test_proto_interop
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop.py $<TARGET_FILE:logtool>
                  ${CMAKE_CURRENT_BINARY_DIR}/interop)
 set_tests_properties(test_proto_interop PROPERTIES LABELS unit TIMEOUT 300)
+
+# The malformed corpus (label corpus: the asan preset runs it under ASan/UBSan).
+leg_add_test(test_proto_corpus LABELS unit corpus SOURCES test_proto_corpus.c LIBS legproto_host
+             ARGS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed.log
+                  ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed.expected)
+leg_add_test(test_proto_log LABELS unit property SOURCES test_proto_log.c LIBS legproto_host)

@@ -89,8 +89,9 @@ static proto_frame_t frame_with(const proto_msg_desc_t *d, uint8_t node, int cho
     uint64_t w = 0;
     for (uint8_t k = 0; k < d->signal_count; k++) {
         const proto_signal_desc_t *s = &d->signals[k];
-        int64_t raw = choice == 0 ? s->raw_min : choice == 1 ? s->raw_max
-                                                             : (s->raw_min + s->raw_max) / 2;
+        int64_t raw = choice == 0   ? s->raw_min
+                      : choice == 1 ? s->raw_max
+                                    : (s->raw_min + s->raw_max) / 2;
         uint64_t u = (uint64_t)raw & mask_of(s->bit_len);
         w |= u << s->start_bit;
     }
@@ -342,8 +343,11 @@ static void test_values_and_layout(void **state)
     assert_float_equal(mb.vx, -1.234f, 1e-6f);
     assert_float_equal(mb.body_height, 0.42f, 1e-6f);
 
-    proto_leg_state_t ls = {{0.5f, -1.0f, 2.0f}, PROTO_STATE_WALKING, PROTO_STAGE_TRANSFER,
-                            PROTO_IK_CLAMPED_FAR, PROTO_LEGF_CLAMP_J2 | PROTO_LEGF_FOOT_CLAMPED};
+    proto_leg_state_t ls = {{0.5f, -1.0f, 2.0f},
+                            PROTO_STATE_WALKING,
+                            PROTO_STAGE_TRANSFER,
+                            PROTO_IK_CLAMPED_FAR,
+                            PROTO_LEGF_CLAMP_J2 | PROTO_LEGF_FOOT_CLAMPED};
     assert_int_equal(proto_pack_leg_state(2, &ls, &f), PROTO_OK);
     assert_int_equal(f.data[6], 3 | (1 << 4) | (1 << 5));
     assert_int_equal(f.data[7], 0x0C);
@@ -352,8 +356,8 @@ static void test_values_and_layout(void **state)
     assert_float_equal(lb.joint[2], 2.0f, 1e-6f);
     assert_int_equal(lb.ik_status, PROTO_IK_CLAMPED_FAR);
 
-    proto_param_resp_t pr = {PROTO_PARAM_WRITE, PROTO_PTYPE_I32, PROTO_PST_OUT_OF_RANGE, 200,
-                             0x1234, {0}};
+    proto_param_resp_t pr = {
+        PROTO_PARAM_WRITE, PROTO_PTYPE_I32, PROTO_PST_OUT_OF_RANGE, 200, 0x1234, {0}};
     pr.value.i32 = -5;
     assert_int_equal(proto_pack_param_resp(12, &pr, &f), PROTO_OK);
     assert_int_equal(f.id, 0x40C);
@@ -385,9 +389,9 @@ static void test_values_and_layout(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_table_invariants),  cmocka_unit_test(test_edges_round_trip),
+        cmocka_unit_test(test_table_invariants),     cmocka_unit_test(test_edges_round_trip),
         cmocka_unit_test(test_out_of_range_refused), cmocka_unit_test(test_not_finite_refused),
-        cmocka_unit_test(test_malformed_refused), cmocka_unit_test(test_values_and_layout),
+        cmocka_unit_test(test_malformed_refused),    cmocka_unit_test(test_values_and_layout),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

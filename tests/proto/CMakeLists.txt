@@ -24,3 +24,9 @@ leg_add_test(test_proto_corpus LABELS unit corpus SOURCES test_proto_corpus.c LI
              ARGS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed.log
                   ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed.expected)
 leg_add_test(test_proto_log LABELS unit property SOURCES test_proto_log.c LIBS legproto_host)
+
+# The decoder tool: output, bad-line report and exit codes.
+add_test(NAME test_candecode
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/candecode_test.sh $<TARGET_FILE:candecode>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/candecode)
+set_tests_properties(test_candecode PROPERTIES LABELS unit)

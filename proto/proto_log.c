@@ -65,24 +65,28 @@ const char *proto_log_status_text(proto_log_status_t st)
     return "unknown error";
 }
 
+/* hex digit value + 1, 0 for anything else: one load per character on the hot path */
+static const uint8_t hex_plus1[256] = {
+    ['0'] = 1,  ['1'] = 2,  ['2'] = 3,  ['3'] = 4,  ['4'] = 5,  ['5'] = 6,  ['6'] = 7,  ['7'] = 8,
+    ['8'] = 9,  ['9'] = 10, ['A'] = 11, ['B'] = 12, ['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
+    ['a'] = 11, ['b'] = 12, ['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
+};
+
 /* hex digit value, or 0xFF */
 static uint8_t hexval(char c)
 {
-    if (c >= '0' && c <= '9') {
-        return (uint8_t)(c - '0');
-    }
-    if (c >= 'A' && c <= 'F') {
-        return (uint8_t)(c - 'A' + 10);
-    }
-    if (c >= 'a' && c <= 'f') {
-        return (uint8_t)(c - 'a' + 10);
-    }
-    return 0xFFu;
+    return (uint8_t)(hex_plus1[(unsigned char)c] - 1u);
+}
+
+static bool is_ctrl(char c)
+{
+    unsigned char u = (unsigned char)c;
+    return u < 0x20u || u >= 0x7Fu;
 }
 
 static bool is_digit(char c)
 {
-    return c >= '0' && c <= '9';
+    return (unsigned char)(c - '0') <= 9u;
 }
 
 static bool fd_len_ok(size_t n)
@@ -97,7 +101,17 @@ static proto_log_status_t parse_data(const char *s, size_t n, size_t *i, uint8_t
 {
     size_t k = 0;
     size_t p = *i;
-    while (p < n && s[p] != ' ' && s[p] != '_') {
+    /* fast path: plain hex pairs */
+    while (p + 1u < n && k < max) {
+        uint8_t hi = hexval(s[p]);
+        uint8_t lo = hexval(s[p + 1u]);
+        if ((hi | lo) > 0xFu) {
+            break;
+        }
+        data[k++] = (uint8_t)((hi << 4) | lo);
+        p += 2u;
+    }
+    while (p < n && s[p] != ' ' && s[p] != '_' && s[p] != '\n') {
         if (s[p] == '.') {
             /* a separator must sit between two bytes */
             if (k == 0u || p + 1u >= n || hexval(s[p + 1u]) == 0xFFu) {
@@ -111,7 +125,8 @@ static proto_log_status_t parse_data(const char *s, size_t n, size_t *i, uint8_t
             *i = p;
             return PROTO_LOG_E_DATA_HEX;
         }
-        if (p + 1u >= n || s[p + 1u] == ' ' || s[p + 1u] == '.' || s[p + 1u] == '_') {
+        if (p + 1u >= n || s[p + 1u] == ' ' || s[p + 1u] == '.' || s[p + 1u] == '_' ||
+            s[p + 1u] == '\n') {
             *i = p + 1u;
             return PROTO_LOG_E_ODD;
         }
@@ -173,7 +188,7 @@ static proto_log_status_t parse_payload(const char *s, size_t n, size_t *i, prot
         f->flags |= PROTO_LOG_RTR;
         f->len = 0;
         st = PROTO_LOG_OK;
-        if (p < n && s[p] != ' ' && s[p] != '_') {
+        if (p < n && s[p] != ' ' && s[p] != '_' && s[p] != '\n') {
             if (s[p] < '0' || s[p] > '8') {
                 *i = p;
                 return PROTO_LOG_E_RTR_LEN;
@@ -202,51 +217,13 @@ static proto_log_status_t parse_payload(const char *s, size_t n, size_t *i, prot
     return PROTO_LOG_OK;
 }
 
-proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame_t *out,
-                                   size_t *col)
+/* The grammar proper, on a line that is neither blank nor a DROPCOUNT line. The line ends at
+ * n or at a '\n', whichever comes first; *end is where it ended. */
+static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t *out, size_t *col,
+                                     size_t *end)
 {
-    size_t dummy = 0;
-    if (col == NULL) {
-        col = &dummy;
-    }
-    *col = 0;
-    if (line == NULL || out == NULL) {
-        *col = 1;
-        return PROTO_LOG_E_CHAR;
-    }
-    if (len > PROTO_LOG_LINE_MAX) {
-        *col = PROTO_LOG_LINE_MAX + 1u;
-        return PROTO_LOG_E_TOO_LONG;
-    }
-    const char *s = line;
-    size_t n = len;
-    bool blank = true;
-    size_t tab = 0; /* 1-based column of the first tab, 0 when none */
-    for (size_t k = 0; k < n; k++) {
-        unsigned char c = (unsigned char)s[k];
-        if (c == ' ') {
-            continue;
-        }
-        if (c == '\t') {
-            tab = tab == 0u ? k + 1u : tab;
-            continue;
-        }
-        blank = false;
-        if (c < 0x20u || c >= 0x7Fu) {
-            *col = tab != 0u && tab < k + 1u ? tab : k + 1u;
-            return PROTO_LOG_E_CHAR;
-        }
-    }
-    if (blank || starts_with(s, n, "DROPCOUNT")) {
-        return PROTO_LOG_SKIP; /* blank: spaces and tabs only */
-    }
-    if (tab != 0u) {
-        *col = tab;
-        return PROTO_LOG_E_CHAR;
-    }
-
     proto_log_frame_t f;
-    memset(&f, 0, sizeof f);
+    memset(&f, 0, sizeof f); /* padding too: frames compare with memcmp */
     size_t i = 0;
     proto_log_status_t st = PROTO_LOG_OK;
 
@@ -260,7 +237,8 @@ proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame
     uint64_t sec = 0;
     while (i < n && is_digit(s[i])) {
         uint64_t d = (uint64_t)(s[i] - '0');
-        if (sec > (UINT64_MAX - d) / 10u) {
+        /* 19 digits always fit in 64 bits; only a 20th can overflow */
+        if (i - start >= 19u && sec > (UINT64_MAX - d) / 10u) {
             *col = i + 1u;
             return PROTO_LOG_E_TS_RANGE;
         }
@@ -304,7 +282,7 @@ proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame
     i++;
     start = i;
     while (i < n && s[i] != ' ') {
-        if (i - start >= PROTO_LOG_IFNAME - 1u) {
+        if (i - start >= PROTO_LOG_IFNAME - 1u || is_ctrl(s[i])) {
             *col = i + 1u;
             return PROTO_LOG_E_IFACE;
         }
@@ -372,16 +350,82 @@ proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame
     }
 
     /* optional direction */
-    if (i < n) {
-        if (n - i == 2u && s[i] == ' ' && (s[i + 1u] == 'R' || s[i + 1u] == 'T')) {
+    if (i < n && s[i] != '\n') {
+        if (i + 2u <= n && s[i] == ' ' && (s[i + 1u] == 'R' || s[i + 1u] == 'T') &&
+            (i + 2u == n || s[i + 2u] == '\n')) {
             f.dir = s[i + 1u];
+            i += 2u;
         } else {
             *col = i + 1u;
             return PROTO_LOG_E_TRAILING;
         }
     }
+    *end = i;
     *out = f;
     return PROTO_LOG_OK;
+}
+
+proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame_t *out,
+                                   size_t *col)
+{
+    size_t dummy = 0;
+    if (col == NULL) {
+        col = &dummy;
+    }
+    *col = 0;
+    if (line == NULL || out == NULL) {
+        *col = 1;
+        return PROTO_LOG_E_CHAR;
+    }
+    if (len > PROTO_LOG_LINE_MAX) {
+        *col = PROTO_LOG_LINE_MAX + 1u;
+        return PROTO_LOG_E_TOO_LONG;
+    }
+    if (len == 0u || line[0] == ' ' || line[0] == '\t') {
+        size_t k = 0;
+        while (k < len && (line[k] == ' ' || line[k] == '\t')) {
+            k++;
+        }
+        if (k == len) {
+            return PROTO_LOG_SKIP; /* blank: spaces and tabs only */
+        }
+    }
+    if (line[0] == 'D' && starts_with(line, len, "DROPCOUNT")) {
+        return PROTO_LOG_SKIP;
+    }
+    size_t end = 0;
+    proto_log_frame_t f;
+    proto_log_status_t st = parse_line(line, len, &f, col, &end);
+    if (st == PROTO_LOG_OK && end != len) {
+        *col = end + 1u; /* a '\n' inside the line */
+        return PROTO_LOG_E_CHAR;
+    }
+    if (st == PROTO_LOG_OK) {
+        *out = f;
+    }
+    /* where the grammar stopped at a control or non-ASCII byte, say that rather than what
+     * the grammar expected there (binary junk, a '\r' of a DOS line end, a tab) */
+    if (st != PROTO_LOG_OK && *col >= 1u && *col <= len && is_ctrl(line[*col - 1u])) {
+        st = PROTO_LOG_E_CHAR;
+    }
+    return st;
+}
+
+bool proto_log_parse_fast(const char *buf, size_t avail, proto_log_frame_t *out, size_t *line_len)
+{
+    if (buf == NULL || out == NULL || line_len == NULL || avail == 0u || buf[0] != '(') {
+        return false;
+    }
+    size_t n = avail < PROTO_LOG_LINE_MAX + 1u ? avail : PROTO_LOG_LINE_MAX + 1u;
+    size_t col = 0;
+    size_t end = 0;
+    proto_log_frame_t f;
+    if (parse_line(buf, n, &f, &col, &end) != PROTO_LOG_OK || end >= n || buf[end] != '\n') {
+        return false;
+    }
+    *out = f;
+    *line_len = end;
+    return true;
 }
 
 /* ---- formatting ---- */

@@ -93,6 +93,12 @@ const char *proto_log_status_text(proto_log_status_t st);
 proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame_t *out,
                                    size_t *col);
 
+/* The streaming reader's fast path: parses the line that starts at buf (avail bytes readable,
+ * the line ends with '\n'). true: *out holds its frame, *line_len its length without '\n'.
+ * false for anything else (no newline within reach, a bad, blank or DROPCOUNT line): the
+ * caller then finds the line's end and calls proto_log_parse for the exact answer. */
+bool proto_log_parse_fast(const char *buf, size_t avail, proto_log_frame_t *out, size_t *line_len);
+
 /* Formats f as one line with '\n' into buf (NUL terminated). Returns the length without the
  * NUL, or 0 when buf is too small or f is invalid (length, id range, FD flags, iface). */
 size_t proto_log_format(const proto_log_frame_t *f, char *buf, size_t size);

@@ -41,6 +41,13 @@ int proto_log_read(proto_log_reader_t *r, proto_log_frame_t *out)
     for (;;) {
         char *base = r->block + r->pos;
         size_t avail = r->fill - r->pos;
+        size_t ll = 0;
+        if (!r->overlong && proto_log_parse_fast(base, avail, out, &ll)) {
+            r->pos += ll + 1u; /* a good line: parsed without searching for its end first */
+            r->line_no++;
+            r->frames++;
+            return 1;
+        }
         char *nl = avail > 0u ? memchr(base, '\n', avail) : NULL;
         if (nl == NULL) {
             if (r->overlong || avail > PROTO_LOG_LINE_MAX) {

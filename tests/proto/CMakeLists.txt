@@ -30,3 +30,9 @@ add_test(NAME test_candecode
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/candecode_test.sh $<TARGET_FILE:candecode>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/candecode)
 set_tests_properties(test_candecode PROPERTIES LABELS unit)
+
+# Parse throughput against python-can and log2asc (label bench: prints, never fails on a figure).
+add_executable(bench_log bench_log.c)
+target_link_libraries(bench_log PRIVATE legproto_host)
+add_test(NAME bench_log COMMAND bench_log $<TARGET_FILE:logtool> ${CMAKE_CURRENT_BINARY_DIR}/bench)
+set_tests_properties(bench_log PROPERTIES LABELS bench TIMEOUT 900)

@@ -1,8 +1,8 @@
 /* Test helper for the interop tests and the benchmark.
- *   logtool gen N SEED [full|python|asc]  writes N random frames with this writer to stdout
+ *   logtool gen N SEED [full|python|asc|common]  writes N random frames with this writer to stdout
  *       full: every feature; python: what python-can 4.1 can read back (no len8_dlc, FD flags
  *       0-9, error classes with CAN_ERR_BUSERROR); asc: 6-decimal timestamps (log2asc 2020.11
- *       reads the fraction as microseconds)
+ *       reads the fraction as microseconds); common: both restrictions (the benchmark's log)
  *   logtool dump FILE  reads FILE with this reader and prints one normalised line per frame:
  *       sec.nsec iface id flags fd_flags len len8_dlc dir data
  * Exit: 0 ok, 1 a bad line (dump), 2 usage. */
@@ -29,8 +29,9 @@ static const uint8_t fd_lens[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32,
 /* A random valid frame; profile narrows it to what a peer tool can represent. */
 static void random_frame(proto_log_frame_t *f, uint64_t i, const char *profile)
 {
-    bool python = strcmp(profile, "python") == 0;
-    bool asc = strcmp(profile, "asc") == 0;
+    bool common = strcmp(profile, "common") == 0; /* readable by all three tools */
+    bool python = common || strcmp(profile, "python") == 0;
+    bool asc = common || strcmp(profile, "asc") == 0;
     memset(f, 0, sizeof *f);
     f->ts_sec = 1700000000u + i / 1000u;
     f->ts_digits = (!asc && rnd() % 4u == 0u) ? 9u : 6u;
@@ -150,6 +151,6 @@ int main(int argc, char **argv)
     if (argc == 3 && strcmp(argv[1], "dump") == 0) {
         return dump(argv[2]);
     }
-    fprintf(stderr, "usage: logtool gen N SEED [full|python|asc] | logtool dump FILE\n");
+    fprintf(stderr, "usage: logtool gen N SEED [full|python|asc|common] | logtool dump FILE\n");
     return 2;
 }

@@ -265,7 +265,15 @@ static void test_random_writer_reader(void **state)
             fail_msg("frame %d: rc %d %s", i, rc, r.err_text);
         }
         if (memcmp(&got, &frames[i], sizeof got) != 0) {
-            fail_msg("frame %d differs after writer -> reader", i);
+            char a[PROTO_LOG_LINE_MAX], b[PROTO_LOG_LINE_MAX];
+            (void)proto_log_format(&frames[i], a, sizeof a);
+            (void)proto_log_format(&got, b, sizeof b);
+            const uint8_t *x = (const uint8_t *)&frames[i], *y = (const uint8_t *)&got;
+            size_t off = 0;
+            while (off < sizeof got && x[off] == y[off]) {
+                off++;
+            }
+            fail_msg("frame %d differs after writer -> reader at byte %zu:\n%s%s", i, off, a, b);
         }
     }
     assert_int_equal(proto_log_read(&r, &got), 0);

@@ -1,6 +1,13 @@
-/* Benchmark: candump parse throughput on a generated 1,000,000-frame log, this reader against
+/* Benchmark: candump parse throughput on generated 1,000,000-frame logs, this reader against
  * python-can 4.1's CanutilsLogReader and can-utils' log2asc, measured in the same run.
  *   bench_log LOGTOOL WORKDIR [FRAMES]
+ * Two logs: "robot", the protocol's own traffic (8 legs at the default rates: classic 11-bit
+ * frames, one interface), and "mixed", every kind of frame at random (11/29-bit, remote, FD up
+ * to 64 bytes, error frames, directions, four interfaces). Each tool runs 3 times per log and
+ * the best run counts. Figures are CPU time (user + system) of the reading process, which is
+ * what a shared machine measures fairly, and wall time beside it. python-can is timed inside
+ * the interpreter (start-up excluded); log2asc also formats and writes its ASC output (to
+ * /dev/null), which is part of what it does per frame.
  * Prints figures and ratios; never fails on a figure (exit 1 only when a tool is missing or a
  * reader disagrees on the frame count). */
 #define _POSIX_C_SOURCE 200809L
@@ -8,16 +15,29 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
 
 #include "proto_log_io.h"
 
-static double now(void)
+typedef struct timing {
+    double cpu, wall; /* seconds, best of the runs */
+} timing_t;
+
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static double children_cpu(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_CHILDREN, &ru);
+    return (double)ru.ru_utime.tv_sec + (double)ru.ru_utime.tv_usec * 1e-6 +
+           (double)ru.ru_stime.tv_sec + (double)ru.ru_stime.tv_usec * 1e-6;
 }
 
 static int run(const char *cmd)
@@ -29,100 +49,134 @@ static int run(const char *cmd)
     return rc;
 }
 
+static void keep_best(timing_t *best, double cpu, double wall)
+{
+    best->cpu = cpu < best->cpu ? cpu : best->cpu;
+    best->wall = wall < best->wall ? wall : best->wall;
+}
+
+static int time_ours(const char *path, unsigned long frames, timing_t *best)
+{
+    static proto_log_reader_t r;
+    for (int pass = 0; pass < 3; pass++) {
+        FILE *fp = fopen(path, "rb");
+        if (fp == NULL) {
+            return 1;
+        }
+        double c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID), w0 = clock_s(CLOCK_MONOTONIC);
+        proto_log_reader_init(&r, fp, path, PROTO_LOG_STOP);
+        proto_log_frame_t f;
+        uint64_t count = 0, sum = 0;
+        while (proto_log_read(&r, &f) == 1) {
+            count++;
+            sum += f.id + f.len + f.data[0]; /* use the result */
+        }
+        keep_best(best, clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0, clock_s(CLOCK_MONOTONIC) - w0);
+        (void)fclose(fp);
+        if (count != frames || r.bad != 0u || sum == 0u) {
+            fprintf(stderr, "bench_log: this reader read %" PRIu64 " frames, %" PRIu64 " bad\n",
+                    count, r.bad);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static int time_python(const char *path, const char *work, unsigned long frames, timing_t *best)
+{
+    char out[1024], cmd[4096];
+    (void)snprintf(out, sizeof out, "%s/python.txt", work);
+    (void)snprintf(cmd, sizeof cmd,
+                   "/usr/bin/python3 -c \"import can,sys,time\n"
+                   "for k in range(3):\n"
+                   "  w=time.perf_counter(); c=time.process_time()\n"
+                   "  n=sum(1 for _ in can.CanutilsLogReader(sys.argv[1]))\n"
+                   "  print(n, time.process_time()-c, time.perf_counter()-w)\" '%s' > '%s'",
+                   path, out);
+    if (run(cmd) != 0) {
+        return 1;
+    }
+    FILE *pf = fopen(out, "r");
+    if (pf == NULL) {
+        return 1;
+    }
+    unsigned long n = 0;
+    double cpu = 0.0, wall = 0.0;
+    int runs = 0;
+    while (fscanf(pf, "%lu %lf %lf", &n, &cpu, &wall) == 3) {
+        if (n != frames) {
+            fprintf(stderr, "bench_log: python-can read %lu frames\n", n);
+            (void)fclose(pf);
+            return 1;
+        }
+        keep_best(best, cpu, wall);
+        runs++;
+    }
+    (void)fclose(pf);
+    return runs == 3 ? 0 : 1;
+}
+
+static int time_log2asc(const char *path, const char *ifaces, timing_t *best)
+{
+    char cmd[4096];
+    (void)snprintf(cmd, sizeof cmd, "log2asc -I '%s' -O /dev/null %s", path, ifaces);
+    for (int pass = 0; pass < 3; pass++) {
+        double c0 = children_cpu(), w0 = clock_s(CLOCK_MONOTONIC);
+        if (run(cmd) != 0) {
+            return 1;
+        }
+        keep_best(best, children_cpu() - c0, clock_s(CLOCK_MONOTONIC) - w0);
+    }
+    return 0;
+}
+
+static int bench(const char *logtool, const char *work, const char *name, const char *profile,
+                 const char *ifaces, unsigned long frames)
+{
+    char path[1024], cmd[4096];
+    (void)snprintf(path, sizeof path, "%s/bench-%s.log", work, name);
+    (void)snprintf(cmd, sizeof cmd, "'%s' gen %lu 42 %s > '%s'", logtool, frames, profile, path);
+    if (run(cmd) != 0) {
+        return 1;
+    }
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        return 1;
+    }
+    timing_t ours = {1e30, 1e30}, py = {1e30, 1e30}, l2a = {1e30, 1e30};
+    if (time_ours(path, frames, &ours) != 0 || time_python(path, work, frames, &py) != 0 ||
+        time_log2asc(path, ifaces, &l2a) != 0) {
+        return 1;
+    }
+    double n = (double)frames;
+    printf("\nlog '%s': %lu frames, %.1f MB\n", name, frames, (double)st.st_size / 1e6);
+    printf("  %-36s %12s %12s\n", "reader", "frames/s CPU", "frames/s wall");
+    printf("  %-36s %12.0f %12.0f\n", "this reader (legproto_host)", n / ours.cpu, n / ours.wall);
+    printf("  %-36s %12.0f %12.0f\n", "python-can 4.1 CanutilsLogReader", n / py.cpu, n / py.wall);
+    printf("  %-36s %12.0f %12.0f\n", "can-utils 2020.11 log2asc", n / l2a.cpu, n / l2a.wall);
+    printf("  ratio to python-can: %6.1fx CPU, %6.1fx wall (goal >= 50x)\n", py.cpu / ours.cpu,
+           py.wall / ours.wall);
+    printf("  ratio to log2asc:    %6.1fx CPU, %6.1fx wall (goal >= 3x)\n", l2a.cpu / ours.cpu,
+           l2a.wall / ours.wall);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
         fprintf(stderr, "usage: bench_log LOGTOOL WORKDIR [FRAMES]\n");
         return 2;
     }
-    const char *logtool = argv[1];
-    const char *work = argv[2];
     unsigned long frames = argc > 3 ? strtoul(argv[3], NULL, 10) : 1000000ul;
-    char path[1024], cmd[4096];
-    (void)snprintf(cmd, sizeof cmd, "mkdir -p '%s'", work);
+    char cmd[4096];
+    (void)snprintf(cmd, sizeof cmd, "mkdir -p '%s'", argv[2]);
     if (run(cmd) != 0) {
         return 1;
     }
-    (void)snprintf(path, sizeof path, "%s/bench.log", work);
-    /* one log every tool can read: classic, 29-bit, remote, FD, error frames; 6 decimals */
-    (void)snprintf(cmd, sizeof cmd, "'%s' gen %lu 42 common > '%s'", logtool, frames, path);
-    if (run(cmd) != 0) {
+    printf("candump parse throughput, best of 3 runs per tool\n");
+    if (bench(argv[1], argv[2], "robot", "robot", "can0", frames) != 0 ||
+        bench(argv[1], argv[2], "mixed", "common", "can0 vcan0 can1 slcan12", frames) != 0) {
         return 1;
     }
-    struct stat st;
-    stat(path, &st);
-    printf("log: %lu frames, %.1f MB (%s)\n", frames, (double)st.st_size / 1e6, path);
-
-    /* this reader: best of 3 passes (the file is in the page cache after generating it) */
-    static proto_log_reader_t r;
-    double best = 1e30;
-    uint64_t count = 0, sum = 0;
-    for (int pass = 0; pass < 3; pass++) {
-        FILE *fp = fopen(path, "rb");
-        if (fp == NULL) {
-            return 1;
-        }
-        double t0 = now();
-        proto_log_reader_init(&r, fp, path, PROTO_LOG_STOP);
-        proto_log_frame_t f;
-        count = 0;
-        sum = 0;
-        while (proto_log_read(&r, &f) == 1) {
-            count++;
-            sum += f.id + f.len; /* use the result */
-        }
-        double t = now() - t0;
-        (void)fclose(fp);
-        best = t < best ? t : best;
-    }
-    if (count != frames || r.bad != 0u) {
-        fprintf(stderr, "bench_log: this reader read %" PRIu64 " frames, %" PRIu64 " bad\n",
-                count, r.bad);
-        return 1;
-    }
-    double ours = (double)frames / best;
-    printf("this reader (legproto_host):     %10.0f frames/s  (%.3f s, %.0f MB/s, checksum %" PRIu64
-           ")\n",
-           ours, best, (double)st.st_size / best / 1e6, sum);
-
-    /* python-can: the reader's own loop, timed inside the interpreter (start-up excluded) */
-    char out[1024];
-    (void)snprintf(out, sizeof out, "%s/python.txt", work);
-    (void)snprintf(cmd, sizeof cmd,
-                   "/usr/bin/python3 -c \"import can,sys,time\n"
-                   "t=time.perf_counter(); n=sum(1 for _ in can.CanutilsLogReader(sys.argv[1]))\n"
-                   "print(n, time.perf_counter()-t)\" '%s' > '%s'",
-                   path, out);
-    if (run(cmd) != 0) {
-        return 1;
-    }
-    FILE *pf = fopen(out, "r");
-    unsigned long pn = 0;
-    double pt = 0.0;
-    if (pf == NULL || fscanf(pf, "%lu %lf", &pn, &pt) != 2 || pn != frames) {
-        fprintf(stderr, "bench_log: python-can read %lu frames\n", pn);
-        return 1;
-    }
-    (void)fclose(pf);
-    double py = (double)frames / pt;
-    printf("python-can 4.1 CanutilsLogReader: %10.0f frames/s  (%.3f s)\n", py, pt);
-
-    /* log2asc: parses each line (sscanf + parse_canframe) and writes ASC to /dev/null */
-    (void)snprintf(cmd, sizeof cmd, "log2asc -I '%s' -O /dev/null can0 vcan0 can1 slcan12", path);
-    double lbest = 1e30;
-    for (int pass = 0; pass < 3; pass++) {
-        double t0 = now();
-        if (run(cmd) != 0) {
-            return 1;
-        }
-        double t = now() - t0;
-        lbest = t < lbest ? t : lbest;
-    }
-    double l2a = (double)frames / lbest;
-    printf("can-utils log2asc (2020.11):      %10.0f frames/s  (%.3f s, best of 3, incl. its "
-           "ASC output)\n",
-           l2a, lbest);
-    printf("ratio this reader / python-can:  %8.1fx (goal >= 50x)\n", ours / py);
-    printf("ratio this reader / log2asc:     %8.1fx (goal >= 3x)\n", ours / l2a);
     return 0;
 }

@@ -1,16 +1,17 @@
 /* Test helper for the interop tests and the benchmark.
- *   logtool gen N SEED [full|python|asc|common]  writes N random frames with this writer to stdout
- *       full: every feature; python: what python-can 4.1 can read back (no len8_dlc, FD flags
- *       0-9, error classes with CAN_ERR_BUSERROR); asc: 6-decimal timestamps (log2asc 2020.11
- *       reads the fraction as microseconds); common: both restrictions (the benchmark's log)
- *   logtool dump FILE  reads FILE with this reader and prints one normalised line per frame:
- *       sec.nsec iface id flags fd_flags len len8_dlc dir data
- * Exit: 0 ok, 1 a bad line (dump), 2 usage. */
+ *   logtool gen N SEED [full|python|asc|common|robot]  writes N random frames with this writer to
+ * stdout full: every feature; python: what python-can 4.1 can read back (no len8_dlc, FD flags 0-9,
+ * error classes with CAN_ERR_BUSERROR); asc: 6-decimal timestamps (log2asc 2020.11 reads the
+ * fraction as microseconds); common: both restrictions (the benchmark's mixed log); robot: the bus
+ * of an 8-legged robot at the protocol's default rates, in time order logtool dump FILE  reads FILE
+ * with this reader and prints one normalised line per frame: sec.nsec iface id flags fd_flags len
+ * len8_dlc dir data Exit: 0 ok, 1 a bad line (dump), 2 usage. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "legproto.h"
 #include "proto_log_io.h"
 
 static uint64_t rng_state;
@@ -92,11 +93,62 @@ static void random_frame(proto_log_frame_t *f, uint64_t i, const char *profile)
     }
 }
 
+/* The protocol's own traffic: 8 legs, default rates, plausible values, 1 ms time steps. */
+static int gen_robot(uint64_t n)
+{
+    proto_frame_t cf;
+    proto_log_frame_t f;
+    uint64_t written = 0;
+    for (uint64_t ms = 0; written < n; ms++) {
+        uint64_t sec = 1700000000u + ms / 1000u;
+        uint32_t nsec = (uint32_t)(ms % 1000u) * 1000000u + (uint32_t)(rnd() % 900u) * 1000u;
+        float phase = (float)(ms % 1000u) / 1000.0f;
+        for (uint8_t slot = 0; slot < 32u && written < n; slot++) {
+            proto_status_t st = PROTO_E_NULL;
+            uint8_t leg = (uint8_t)(1u + slot % 8u);
+            if (slot == 0u && ms % 10u == 0u) {
+                proto_gait_clock_t g = {phase, 1.0f, (uint16_t)(ms / 10u), PROTO_GAIT_TRIPOD,
+                                        PROTO_CLOCK_RUN};
+                st = proto_pack_gait_clock(&g, &cf);
+            } else if (slot == 1u && ms % 20u == 5u) {
+                proto_motion_t m = {0.4f, 0.0f, 0.1f, 0.3f, 0.06f};
+                st = proto_pack_motion(&m, &cf);
+            } else if (slot >= 8u && slot < 16u && ms % 20u == slot) {
+                proto_leg_state_t l = {{0.1f * phase, -0.5f, 1.2f - phase},
+                                       PROTO_STATE_WALKING,
+                                       phase < 0.5f ? 1u : 0u,
+                                       PROTO_IK_OK,
+                                       0};
+                st = proto_pack_leg_state(leg, &l, &cf);
+            } else if (slot >= 16u && slot < 24u && ms % 50u == slot) {
+                proto_foot_t ft = {0.05f, 0.12f, -0.25f, phase < 0.5f ? 1u : 0u, phase};
+                st = proto_pack_foot(leg, &ft, &cf);
+            } else if (slot >= 24u && ms % 100u == slot) {
+                proto_heartbeat_t h = {PROTO_STATE_WALKING, 0, (uint16_t)ms, 0, 0,
+                                       (uint8_t)(ms / 100u)};
+                st = proto_pack_heartbeat(leg, &h, &cf);
+            }
+            if (st != PROTO_OK) {
+                continue;
+            }
+            proto_log_from_frame(&cf, sec, nsec, "can0", &f);
+            if (proto_log_write(stdout, &f) != 0) {
+                return 1;
+            }
+            written++;
+        }
+    }
+    return fflush(stdout) == 0 ? 0 : 1;
+}
+
 static int gen(uint64_t n, uint64_t seed, const char *profile)
 {
     rng_state = seed * 0x9E3779B97F4A7C15ull + 1u;
     static char buf[1u << 16];
     (void)setvbuf(stdout, buf, _IOFBF, sizeof buf);
+    if (strcmp(profile, "robot") == 0) {
+        return gen_robot(n);
+    }
     proto_log_frame_t f;
     for (uint64_t i = 0; i < n; i++) {
         random_frame(&f, i, profile);
@@ -151,6 +203,7 @@ int main(int argc, char **argv)
     if (argc == 3 && strcmp(argv[1], "dump") == 0) {
         return dump(argv[2]);
     }
-    fprintf(stderr, "usage: logtool gen N SEED [full|python|asc|common] | logtool dump FILE\n");
+    fprintf(stderr,
+            "usage: logtool gen N SEED [full|python|asc|common|robot] | logtool dump FILE\n");
     return 2;
 }

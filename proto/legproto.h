@@ -384,18 +384,18 @@ typedef enum proto_node_rule {
 } proto_node_rule_t;
 
 typedef struct proto_msg_desc {
-    const char *name; /* DBC message name, UPPER_CASE */
-    proto_fc_t fc;
-    uint8_t dlc; /* exact data length */
-    proto_node_rule_t nodes;
+    const char *name;     /* DBC message name, UPPER_CASE */
     const char *sender;   /* DBC node: MASTER, LEG */
     const char *receiver; /* DBC node(s), comma separated */
-    uint16_t cycle_ms;    /* default period; 0 = sent on event */
-    bool per_leg;         /* true: every leg sends its own (the bus load scales with legs) */
     const char *comment;
-    uint8_t signal_count;
     const proto_signal_desc_t *signals;
+    proto_fc_t fc;
+    proto_node_rule_t nodes;
+    uint16_t cycle_ms; /* default period; 0 = sent on event */
     uint16_t struct_size;
+    uint8_t dlc;  /* exact data length */
+    bool per_leg; /* true: every leg sends its own (the bus load scales with legs) */
+    uint8_t signal_count;
 } proto_msg_desc_t;
 
 /* Number of messages in the table. */

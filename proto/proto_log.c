@@ -420,7 +420,7 @@ bool proto_log_parse_fast(const char *buf, size_t avail, proto_log_frame_t *out,
     size_t col = 0;
     size_t end = 0;
     proto_log_frame_t f;
-    if (parse_line(buf, n, &f, &col, &end) != PROTO_LOG_OK || end >= n || buf[end] != '\n') {
+    if (parse_line(buf, n, &f, &col, &end) != PROTO_LOG_OK || end == n || buf[end] != '\n') {
         return false;
     }
     *out = f;

@@ -240,36 +240,106 @@ proto_status_t proto_unpack_desc(const proto_msg_desc_t *d, const proto_frame_t 
     return PROTO_OK;
 }
 
-#define WRAP_BCAST(nm, FC, type)                                                                   \
-    proto_status_t proto_pack_##nm(const type *m, proto_frame_t *out)                              \
-    {                                                                                              \
-        return proto_pack_desc(proto_msg_by_fc(FC), PROTO_NODE_BROADCAST, m, out);                 \
-    }                                                                                              \
-    proto_status_t proto_unpack_##nm(const proto_frame_t *f, type *out)                            \
-    {                                                                                              \
-        return proto_unpack_desc(proto_msg_by_fc(FC), f, out);                                     \
-    }
+/* One pair per message: the table does the work, these fix the types. */
+proto_status_t proto_pack_estop(uint8_t node, const proto_estop_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_ESTOP), node, m, out);
+}
 
-#define WRAP_NODE(nm, FC, type)                                                                    \
-    proto_status_t proto_pack_##nm(uint8_t node, const type *m, proto_frame_t *out)                \
-    {                                                                                              \
-        return proto_pack_desc(proto_msg_by_fc(FC), node, m, out);                                 \
-    }                                                                                              \
-    proto_status_t proto_unpack_##nm(const proto_frame_t *f, type *out)                            \
-    {                                                                                              \
-        return proto_unpack_desc(proto_msg_by_fc(FC), f, out);                                     \
-    }
+proto_status_t proto_unpack_estop(const proto_frame_t *f, proto_estop_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_ESTOP), f, out);
+}
 
-WRAP_NODE(estop, PROTO_FC_ESTOP, proto_estop_t)
-WRAP_BCAST(gait_clock, PROTO_FC_GAIT_CLOCK, proto_gait_clock_t)
-WRAP_BCAST(motion, PROTO_FC_MOTION, proto_motion_t)
-WRAP_NODE(node_cmd, PROTO_FC_NODE_CMD, proto_node_cmd_t)
-WRAP_NODE(emcy, PROTO_FC_EMCY, proto_emcy_t)
-WRAP_NODE(leg_state, PROTO_FC_LEG_STATE, proto_leg_state_t)
-WRAP_NODE(foot, PROTO_FC_FOOT, proto_foot_t)
-WRAP_NODE(param_req, PROTO_FC_PARAM_REQ, proto_param_req_t)
-WRAP_NODE(param_resp, PROTO_FC_PARAM_RESP, proto_param_resp_t)
-WRAP_NODE(heartbeat, PROTO_FC_HEARTBEAT, proto_heartbeat_t)
+proto_status_t proto_pack_gait_clock(const proto_gait_clock_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_GAIT_CLOCK), PROTO_NODE_BROADCAST, m, out);
+}
+
+proto_status_t proto_unpack_gait_clock(const proto_frame_t *f, proto_gait_clock_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_GAIT_CLOCK), f, out);
+}
+
+proto_status_t proto_pack_motion(const proto_motion_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_MOTION), PROTO_NODE_BROADCAST, m, out);
+}
+
+proto_status_t proto_unpack_motion(const proto_frame_t *f, proto_motion_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_MOTION), f, out);
+}
+
+proto_status_t proto_pack_node_cmd(uint8_t node, const proto_node_cmd_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_NODE_CMD), node, m, out);
+}
+
+proto_status_t proto_unpack_node_cmd(const proto_frame_t *f, proto_node_cmd_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_NODE_CMD), f, out);
+}
+
+proto_status_t proto_pack_emcy(uint8_t node, const proto_emcy_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_EMCY), node, m, out);
+}
+
+proto_status_t proto_unpack_emcy(const proto_frame_t *f, proto_emcy_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_EMCY), f, out);
+}
+
+proto_status_t proto_pack_leg_state(uint8_t node, const proto_leg_state_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_LEG_STATE), node, m, out);
+}
+
+proto_status_t proto_unpack_leg_state(const proto_frame_t *f, proto_leg_state_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_LEG_STATE), f, out);
+}
+
+proto_status_t proto_pack_foot(uint8_t node, const proto_foot_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_FOOT), node, m, out);
+}
+
+proto_status_t proto_unpack_foot(const proto_frame_t *f, proto_foot_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_FOOT), f, out);
+}
+
+proto_status_t proto_pack_param_req(uint8_t node, const proto_param_req_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_PARAM_REQ), node, m, out);
+}
+
+proto_status_t proto_unpack_param_req(const proto_frame_t *f, proto_param_req_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_PARAM_REQ), f, out);
+}
+
+proto_status_t proto_pack_param_resp(uint8_t node, const proto_param_resp_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_PARAM_RESP), node, m, out);
+}
+
+proto_status_t proto_unpack_param_resp(const proto_frame_t *f, proto_param_resp_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_PARAM_RESP), f, out);
+}
+
+proto_status_t proto_pack_heartbeat(uint8_t node, const proto_heartbeat_t *m, proto_frame_t *out)
+{
+    return proto_pack_desc(proto_msg_by_fc(PROTO_FC_HEARTBEAT), node, m, out);
+}
+
+proto_status_t proto_unpack_heartbeat(const proto_frame_t *f, proto_heartbeat_t *out)
+{
+    return proto_unpack_desc(proto_msg_by_fc(PROTO_FC_HEARTBEAT), f, out);
+}
 
 proto_status_t proto_encode(const proto_msg_t *m, proto_frame_t *out)
 {

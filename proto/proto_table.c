@@ -240,8 +240,8 @@ static const proto_signal_desc_t sig_heartbeat[] = {
 
 #define MSG(nm, fc, dlc, nodes, snd, rcv, cyc, leg, type, sigs, text)                              \
     {                                                                                              \
-        nm, fc, dlc, nodes, snd, rcv, cyc, leg, text, (uint8_t)(sizeof(sigs) / sizeof((sigs)[0])), \
-            sigs, (uint16_t)sizeof(type)                                                           \
+        nm, snd, rcv, text, sigs, fc, nodes, cyc, (uint16_t)sizeof(type), dlc, leg,                \
+            (uint8_t)(sizeof(sigs) / sizeof((sigs)[0]))                                            \
     }
 
 static const proto_msg_desc_t messages[] = {

@@ -450,7 +450,7 @@ static int readme(const char *path, bool update)
         p = b;
     }
     size_t tail = strlen(p);
-    memcpy(out + on, p, tail);
+    memcpy(out + on, p, tail + 1u); /* with its NUL */
     on += tail;
     if (update) {
         f = fopen(path, "wb");

@@ -1,6 +1,6 @@
 /* Pack and unpack driven by the message table: one engine, so every message follows the same
  * rules (exact length, reserved bits zero, raw ranges, no clamping). */
-#include <math.h>
+#include <math.h> /* isfinite: a macro, no libm call */
 #include <string.h>
 
 #include "legproto.h"
@@ -113,12 +113,13 @@ static proto_status_t field_to_raw(const proto_signal_desc_t *s, const uint8_t *
         if (!isfinite(v)) {
             return PROTO_E_NOT_FINITE;
         }
-        float x = floorf((v - s->offset) / s->scale + 0.5f);
+        float x = (v - s->offset) / s->scale;
         /* compare in float before converting, so that huge values never reach the cast */
-        if (x < (float)s->raw_min || x > (float)s->raw_max + 1.0f) {
+        if (x < (float)s->raw_min - 0.5f || x >= (float)s->raw_max + 1.5f) {
             return PROTO_E_RANGE;
         }
-        int64_t r = (int64_t)x;
+        /* round half away from zero; scaled signals are at most 24 bits wide (float exact) */
+        int64_t r = (int64_t)(int32_t)(x + (x >= 0.0f ? 0.5f : -0.5f));
         if (r == s->raw_max + 1 && s->wraps) {
             r = s->raw_min;
         }

@@ -180,7 +180,13 @@ static void test_format_refuses_invalid(void **state)
     assert_true(proto_log_format(&f, buf, sizeof buf) > 0u);
 
     /* classic frame conversions */
-    proto_frame_t cf = {0x283, 8, 0, {1, 2, 3, 4, 5, 6, 7, 8}};
+    proto_frame_t cf;
+    memset(&cf, 0, sizeof cf); /* padding too: compared with memcmp below */
+    cf.id = 0x283;
+    cf.len = 8;
+    for (uint8_t k = 0; k < 8u; k++) {
+        cf.data[k] = (uint8_t)(k + 1u);
+    }
     proto_log_frame_t l;
     proto_log_from_frame(&cf, 12, 345678000, "vcan0", &l);
     assert_int_equal(proto_log_format(&l, buf, sizeof buf), 39);

@@ -51,6 +51,7 @@ static void test_table_invariants(void **state)
             if (s->ctype == PROTO_CT_F32) {
                 assert_true(s->unit[0] != '\0'); /* every scaled signal has a unit */
                 assert_true(s->scale > 0.0f);
+                assert_true(s->bit_len <= 24u); /* pack rounds in float and casts via int32 */
             } else {
                 assert_float_equal(s->scale, 1.0f, 0.0f);
                 assert_float_equal(s->offset, 0.0f, 0.0f);

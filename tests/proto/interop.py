@@ -18,6 +18,8 @@
    with its id, direction, kind, length, data and FD flags; times relative to the first frame.
    log2asc reads the fraction as microseconds, so the log uses 6 decimals; it prints error
    frames as "ErrorFrame" without their class, and does not print len8_dlc.
+canplayer's "stdout=" hook is not used: canplayer opens a CAN socket before it reads the log,
+which fails on a kernel without CAN support, while log2asc needs none.
 Exit 0 when all agree, 1 with the first difference printed.
 """
 import os

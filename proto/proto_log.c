@@ -222,8 +222,8 @@ static proto_log_status_t parse_payload(const char *s, size_t n, size_t *i, prot
 static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t *out, size_t *col,
                                      size_t *end)
 {
-    proto_log_frame_t f;
-    memset(&f, 0, sizeof f); /* padding too: frames compare with memcmp */
+    proto_log_frame_t *fp = out; /* scratch: the callers decide what a failure leaves */
+    memset(fp, 0, sizeof *fp);   /* padding too: frames compare with memcmp */
     size_t i = 0;
     proto_log_status_t st = PROTO_LOG_OK;
 
@@ -270,9 +270,9 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
         return PROTO_LOG_E_TS_CLOSE;
     }
     i++;
-    f.ts_sec = sec;
-    f.ts_digits = (uint8_t)digits;
-    f.ts_nsec = digits == 6u ? frac * 1000u : frac;
+    fp->ts_sec = sec;
+    fp->ts_digits = (uint8_t)digits;
+    fp->ts_nsec = digits == 6u ? frac * 1000u : frac;
 
     /* interface */
     if (i >= n || s[i] != ' ') {
@@ -292,7 +292,7 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
         *col = i + 1u;
         return PROTO_LOG_E_IFACE;
     }
-    memcpy(f.iface, s + start, i - start);
+    memcpy(fp->iface, s + start, i - start);
     if (i >= n) {
         *col = i + 1u;
         return PROTO_LOG_E_SPACE;
@@ -331,19 +331,19 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
             return PROTO_LOG_E_ID_RANGE;
         }
         if ((id & PROTO_LOG_CAN_ERR_FLAG) != 0u) {
-            f.flags |= PROTO_LOG_ERR;
+            fp->flags |= PROTO_LOG_ERR;
             id &= PROTO_LOG_CAN_EFF_MASK;
         } else {
-            f.flags |= PROTO_LOG_EXT;
+            fp->flags |= PROTO_LOG_EXT;
         }
     } else {
         *col = start + 1u;
         return PROTO_LOG_E_ID_DIGITS;
     }
-    f.id = id;
+    fp->id = id;
     i++; /* '#' */
 
-    st = parse_payload(s, n, &i, &f);
+    st = parse_payload(s, n, &i, fp);
     if (st != PROTO_LOG_OK) {
         *col = i + 1u;
         return st;
@@ -353,7 +353,7 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
     if (i < n && s[i] != '\n') {
         if (i + 2u <= n && s[i] == ' ' && (s[i + 1u] == 'R' || s[i + 1u] == 'T') &&
             (i + 2u == n || s[i + 2u] == '\n')) {
-            f.dir = s[i + 1u];
+            fp->dir = s[i + 1u];
             i += 2u;
         } else {
             *col = i + 1u;
@@ -361,7 +361,6 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
         }
     }
     *end = i;
-    *out = f;
     return PROTO_LOG_OK;
 }
 
@@ -419,11 +418,9 @@ bool proto_log_parse_fast(const char *buf, size_t avail, proto_log_frame_t *out,
     size_t n = avail < PROTO_LOG_LINE_MAX + 1u ? avail : PROTO_LOG_LINE_MAX + 1u;
     size_t col = 0;
     size_t end = 0;
-    proto_log_frame_t f;
-    if (parse_line(buf, n, &f, &col, &end) != PROTO_LOG_OK || end == n || buf[end] != '\n') {
+    if (parse_line(buf, n, out, &col, &end) != PROTO_LOG_OK || end == n || buf[end] != '\n') {
         return false;
     }
-    *out = f;
     *line_len = end;
     return true;
 }

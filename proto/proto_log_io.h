@@ -46,7 +46,8 @@ typedef struct proto_log_reader {
 void proto_log_reader_init(proto_log_reader_t *r, FILE *fp, const char *name,
                            proto_log_policy_t policy);
 /* Reads the next frame: 1 and *out filled; 0 at the end of the log; -1 on a bad line with
- * the STOP policy or on a read error (r->err_text says which, r->io_error for I/O). */
+ * the STOP policy or on a read error (r->err_text says which, r->io_error for I/O). After 0
+ * or -1 the contents of *out are unspecified. */
 int proto_log_read(proto_log_reader_t *r, proto_log_frame_t *out);
 
 /* Writes one frame as a candump line; 0 on success, -1 when f is invalid or writing fails. */

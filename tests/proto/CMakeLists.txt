@@ -36,3 +36,9 @@ add_executable(bench_log bench_log.c)
 target_link_libraries(bench_log PRIVATE legproto_host)
 add_test(NAME bench_log COMMAND bench_log $<TARGET_FILE:logtool> ${CMAKE_CURRENT_BINARY_DIR}/bench)
 set_tests_properties(bench_log PROPERTIES LABELS bench TIMEOUT 900)
+
+# The DBC through an independent parser (Debian python3-canmatrix) decodes like the table.
+add_test(NAME test_proto_dbc_interop
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_interop.py ${LEG_DBC}
+                 $<TARGET_FILE:logtool> $<TARGET_FILE:candecode> ${CMAKE_CURRENT_BINARY_DIR}/dbc)
+set_tests_properties(test_proto_dbc_interop PROPERTIES LABELS unit TIMEOUT 300)

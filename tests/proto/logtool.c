@@ -1,11 +1,11 @@
 /* Test helper for the interop tests and the benchmark.
- *   logtool gen N SEED [full|python|asc|common|robot]  writes N random frames with this writer to
- * stdout full: every feature; python: what python-can 4.1 can read back (no len8_dlc, FD flags 0-9,
- * error classes with CAN_ERR_BUSERROR); asc: 6-decimal timestamps (log2asc 2020.11 reads the
- * fraction as microseconds); common: both restrictions (the benchmark's mixed log); robot: the bus
- * of an 8-legged robot at the protocol's default rates, in time order logtool dump FILE  reads FILE
- * with this reader and prints one normalised line per frame: sec.nsec iface id flags fd_flags len
- * len8_dlc dir data Exit: 0 ok, 1 a bad line (dump), 2 usage. */
+ *   logtool gen N SEED [full|python|asc|common|robot|table]  writes N random frames with this
+ * writer to stdout full: every feature; python: what python-can 4.1 can read back (no len8_dlc, FD
+ * flags 0-9, error classes with CAN_ERR_BUSERROR); asc: 6-decimal timestamps (log2asc 2020.11 reads
+ * the fraction as microseconds); common: both restrictions (the benchmark's mixed log); robot: the
+ * bus of an 8-legged robot at the protocol's default rates, in time order logtool dump FILE  reads
+ * FILE with this reader and prints one normalised line per frame: sec.nsec iface id flags fd_flags
+ * len len8_dlc dir data Exit: 0 ok, 1 a bad line (dump), 2 usage. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -141,6 +141,43 @@ static int gen_robot(uint64_t n)
     return fflush(stdout) == 0 ? 0 : 1;
 }
 
+/* Random valid frames of every message: each signal a random raw value inside its range. */
+static int gen_table(uint64_t n)
+{
+    proto_log_frame_t f;
+    proto_frame_t cf;
+    for (uint64_t i = 0; i < n; i++) {
+        const proto_msg_desc_t *d = proto_msg_at(rnd() % proto_msg_count());
+        uint8_t node = d->nodes == PROTO_NODES_BROADCAST ? 0u
+                       : d->nodes == PROTO_NODES_LEG     ? (uint8_t)(1u + rnd() % 8u)
+                                                         : (uint8_t)(rnd() % 9u);
+        memset(&cf, 0, sizeof cf);
+        cf.id = PROTO_ID(d->fc, node);
+        cf.len = d->dlc;
+        uint64_t w = 0;
+        for (uint8_t k = 0; k < d->signal_count; k++) {
+            const proto_signal_desc_t *sg = &d->signals[k];
+            uint64_t span = (uint64_t)(sg->raw_max - sg->raw_min) + 1u;
+            uint64_t pick = ((uint64_t)rnd() << 32 | rnd()) % span;
+            if (rnd() % 8u == 0u) {
+                pick = rnd() % 2u ? 0u : span - 1u; /* the edges often */
+            }
+            int64_t raw = sg->raw_min + (int64_t)pick;
+            uint64_t mask = sg->bit_len >= 64u ? ~(uint64_t)0 : (((uint64_t)1 << sg->bit_len) - 1u);
+            w |= ((uint64_t)raw & mask) << sg->start_bit;
+        }
+        for (uint8_t b = 0; b < cf.len && b < 8u; b++) {
+            cf.data[b] = (uint8_t)(w >> (8u * b));
+        }
+        proto_log_from_frame(&cf, 1700000000u + i / 1000u, (uint32_t)(i % 1000u) * 1000000u, "can0",
+                             &f);
+        if (proto_log_write(stdout, &f) != 0) {
+            return 1;
+        }
+    }
+    return fflush(stdout) == 0 ? 0 : 1;
+}
+
 static int gen(uint64_t n, uint64_t seed, const char *profile)
 {
     rng_state = seed * 0x9E3779B97F4A7C15ull + 1u;
@@ -148,6 +185,9 @@ static int gen(uint64_t n, uint64_t seed, const char *profile)
     (void)setvbuf(stdout, buf, _IOFBF, sizeof buf);
     if (strcmp(profile, "robot") == 0) {
         return gen_robot(n);
+    }
+    if (strcmp(profile, "table") == 0) {
+        return gen_table(n);
     }
     proto_log_frame_t f;
     for (uint64_t i = 0; i < n; i++) {
@@ -204,6 +244,6 @@ int main(int argc, char **argv)
         return dump(argv[2]);
     }
     fprintf(stderr,
-            "usage: logtool gen N SEED [full|python|asc|common|robot] | logtool dump FILE\n");
+            "usage: logtool gen N SEED [full|python|asc|common|robot|table] | logtool dump FILE\n");
     return 2;
 }

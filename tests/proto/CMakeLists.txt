@@ -1,5 +1,6 @@
 # Protocol table, pack/unpack, candump logs, derived artefacts, interop with the real tools.
 leg_add_test(test_proto_table TARGET LABELS unit SOURCES test_proto_table.c LIBS legproto)
+leg_add_test(test_proto_property TARGET LABELS property SOURCES test_proto_property.c LIBS legproto)
 
 if(CMAKE_CROSSCOMPILING)
   return()

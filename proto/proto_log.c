@@ -84,6 +84,37 @@ static bool is_ctrl(char c)
     return u < 0x20u || u >= 0x7Fu;
 }
 
+/* Eight ASCII digits at once (SWAR), for the timestamps every line starts with. The word is
+ * loaded little-endian, so the first digit is the lowest byte. */
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#define LOG_SWAR 1
+static uint64_t load8(const char *p)
+{
+    uint64_t w;
+    memcpy(&w, p, sizeof w);
+    return w;
+}
+
+/* true when all eight bytes are '0'..'9': high nibble 3, and low nibble + 6 stays below 16 */
+static bool all_digits8(uint64_t w)
+{
+    const uint64_t hi = 0xF0F0F0F0F0F0F0F0u;
+    const uint64_t three = 0x3030303030303030u;
+    return (w & hi) == three && ((w + 0x0606060606060606u) & hi) == three;
+}
+
+/* The value of eight digits: pairs, then quads, then the whole (no lane ever carries). */
+static uint32_t value8(uint64_t w)
+{
+    w -= 0x3030303030303030u;
+    w = (w * 10u + (w >> 8)) & 0x00FF00FF00FF00FFu;   /* 2-digit lanes in bytes 0, 2, 4, 6 */
+    w = (w * 100u + (w >> 16)) & 0x0000FFFF0000FFFFu; /* 4-digit lanes in bits 0 and 32 */
+    return (uint32_t)((w & 0xFFFFu) * 10000u + (w >> 32));
+}
+#else
+#define LOG_SWAR 0
+#endif
+
 static bool is_digit(char c)
 {
     return (unsigned char)(c - '0') <= 9u;
@@ -235,6 +266,12 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
     i++;
     size_t start = i;
     uint64_t sec = 0;
+#if LOG_SWAR
+    if (i + 8u <= n && all_digits8(load8(s + i))) {
+        sec = value8(load8(s + i));
+        i += 8u;
+    }
+#endif
     while (i < n && is_digit(s[i])) {
         uint64_t d = (uint64_t)(s[i] - '0');
         /* 19 digits always fit in 64 bits; only a 20th can overflow */
@@ -256,6 +293,16 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
     i++;
     start = i;
     uint32_t frac = 0;
+#if LOG_SWAR
+    /* the usual 6 decimals: shifted up two bytes under two '0's they read as 8 digits */
+    if (i + 8u <= n && s[i + 6u] == ')') {
+        uint64_t w = (load8(s + i) << 16) | 0x3030u;
+        if (all_digits8(w)) {
+            frac = value8(w);
+            i += 6u;
+        }
+    }
+#endif
     while (i < n && is_digit(s[i]) && i - start < 9u) {
         frac = frac * 10u + (uint32_t)(s[i] - '0');
         i++;

@@ -142,7 +142,7 @@ static void test_random_bytes(void **state)
         memset(&f, 0, sizeof f);
         f.id = rnd() % 0x800u;
         f.len = (uint8_t)(rnd() % 10u);
-        f.flags = rnd() % 16u == 0u ? (uint8_t)(1u << (rnd() % 3u)) : 0u;
+        f.flags = (uint8_t)(rnd() % 16u == 0u ? 1u << (rnd() % 3u) : 0u);
         const proto_msg_desc_t *d = proto_msg_by_id(f.id);
         if (d != NULL && rnd() % 2u != 0u) {
             f.len = d->dlc; /* often the right length, so that the value checks run */

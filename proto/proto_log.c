@@ -111,6 +111,33 @@ static uint32_t value8(uint64_t w)
     w = (w * 100u + (w >> 16)) & 0x0000FFFF0000FFFFu; /* 4-digit lanes in bits 0 and 32 */
     return (uint32_t)((w & 0xFFFFu) * 10000u + (w >> 32));
 }
+
+/* One flag bit (0x80) per byte of w that is zero. Exact for the lowest such byte; above it
+ * a borrow may flag more, which only the first one matters for. */
+static uint64_t zero_bytes(uint64_t w)
+{
+    return (w - 0x0101010101010101u) & ~w & 0x8080808080808080u;
+}
+
+/* Length of an interface name that ends within these eight bytes (1..7 printable characters
+ * before a space), or 0 when that is not the case and the byte loop must decide. */
+static size_t name_len8(uint64_t w)
+{
+    uint64_t sp = zero_bytes(w ^ 0x2020202020202020u);
+    if (sp == 0u) {
+        return 0;
+    }
+    size_t len = (size_t)__builtin_ctzll(sp) / 8u;
+    if (len == 0u) {
+        return 0;
+    }
+    uint64_t keep = ~(uint64_t)0 >> (64u - 8u * len);
+    /* below 0x21, 0x7F, or 0x80 and above: not a name character */
+    uint64_t low = (w - 0x2121212121212121u) & ~w & 0x8080808080808080u;
+    uint64_t del = zero_bytes(w ^ 0x7F7F7F7F7F7F7F7Fu);
+    uint64_t high = w & 0x8080808080808080u;
+    return ((low | del | high) & keep) == 0u ? len : 0u;
+}
 #else
 #define LOG_SWAR 0
 #endif
@@ -328,6 +355,12 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
     }
     i++;
     start = i;
+#if LOG_SWAR
+    if (i + 8u <= n) {
+        size_t len = name_len8(load8(s + i));
+        i += len; /* a short printable name and its space found at once, or 0: the loop */
+    }
+#endif
     while (i < n && s[i] != ' ') {
         if (i - start >= PROTO_LOG_IFNAME - 1u || is_ctrl(s[i])) {
             *col = i + 1u;

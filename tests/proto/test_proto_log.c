@@ -146,6 +146,60 @@ static void test_skip_lines(void **state)
     assert_int_equal(col, PROTO_LOG_LINE_MAX + 1u);
 }
 
+/* The eight-at-a-time paths (timestamps, short interface names) against their edges. */
+static void test_word_paths(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *line;
+        proto_log_status_t st;
+        size_t col;
+    } cases[] = {
+        {"(12345678.123456) a 123#", PROTO_LOG_OK, 0},
+        {"(1234567.123456) abcdefg 123#", PROTO_LOG_OK, 0},
+        {"(123456789012345678.000001) abcdefgh 123#", PROTO_LOG_OK, 0},
+        {"(1234X678.123456) can0 123#", PROTO_LOG_E_TS_DOT, 6},
+        {"(12345678/123456) can0 123#", PROTO_LOG_E_TS_DOT, 10},
+        {"(1.12a456) can0 123#", PROTO_LOG_E_TS_FRAC, 4},
+        {"(1.1234:6) can0 123#", PROTO_LOG_E_TS_FRAC, 4},
+        {"(1.123456) c\x7fn0 123#", PROTO_LOG_E_CHAR, 13},
+        {"(1.123456) c\x80n0 123#", PROTO_LOG_E_CHAR, 13},
+        {"(1.123456) can\x01 123#", PROTO_LOG_E_CHAR, 15},
+        {"(1.123456) can\t 123#", PROTO_LOG_E_CHAR, 15},
+        {"(1.123456) abcdefghijklmno 123#", PROTO_LOG_OK, 0},
+        {"(1.123456) abcdefghijklmnop 123#", PROTO_LOG_E_IFACE, 27},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        proto_log_frame_t f;
+        size_t col = 0;
+        proto_log_status_t st = proto_log_parse(cases[k].line, strlen(cases[k].line), &f, &col);
+        if (st != cases[k].st || (st != PROTO_LOG_OK && col != cases[k].col)) {
+            fail_msg("'%s': %s at %zu", cases[k].line, proto_log_status_text(st), col);
+        }
+        /* the reader's fast path agrees, on the line followed by another */
+        char buf[128];
+        size_t n = strlen(cases[k].line);
+        memcpy(buf, cases[k].line, n);
+        const char *next = "\n(9.000000) x 7FF#\n";
+        memcpy(buf + n, next, strlen(next));
+        size_t ll = 0;
+        proto_log_frame_t g;
+        bool fast = proto_log_parse_fast(buf, n + strlen(next), &g, &ll);
+        assert_int_equal(fast, st == PROTO_LOG_OK);
+        if (fast) {
+            assert_int_equal(ll, n);
+            assert_memory_equal(&f, &g, sizeof f);
+        }
+    }
+    proto_log_frame_t f = parse_ok("(12345678.123456) a 123#");
+    assert_int_equal(f.ts_sec, 12345678u);
+    assert_int_equal(f.ts_nsec, 123456000u);
+    f = parse_ok("(123456789012345678.000001) abcdefgh 123#");
+    assert_int_equal(f.ts_sec, 123456789012345678u);
+    assert_int_equal(f.ts_nsec, 1000u);
+    assert_string_equal(f.iface, "abcdefgh");
+}
+
 static void test_format_refuses_invalid(void **state)
 {
     (void)state;
@@ -292,8 +346,11 @@ static void test_random_writer_reader(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_grammar_classic),      cmocka_unit_test(test_grammar_rtr_fd_err),
-        cmocka_unit_test(test_skip_lines),           cmocka_unit_test(test_format_refuses_invalid),
+        cmocka_unit_test(test_grammar_classic),
+        cmocka_unit_test(test_grammar_rtr_fd_err),
+        cmocka_unit_test(test_skip_lines),
+        cmocka_unit_test(test_word_paths),
+        cmocka_unit_test(test_format_refuses_invalid),
         cmocka_unit_test(test_random_writer_reader),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

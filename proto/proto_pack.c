@@ -86,7 +86,9 @@ float proto_signal_phys(const proto_signal_desc_t *s, int64_t raw)
     if (s == NULL) {
         return 0.0f;
     }
-    return (float)raw * s->scale + s->offset;
+    /* through int32 where it fits: a cheap conversion on the boards (no 64-bit helper) */
+    float r = (raw >= INT32_MIN && raw <= INT32_MAX) ? (float)(int32_t)raw : (float)raw;
+    return r * s->scale + s->offset;
 }
 
 static bool node_allowed(proto_node_rule_t rule, uint8_t node)
@@ -115,7 +117,7 @@ static proto_status_t field_to_raw(const proto_signal_desc_t *s, const uint8_t *
         }
         float x = (v - s->offset) / s->scale;
         /* compare in float before converting, so that huge values never reach the cast */
-        if (x < (float)s->raw_min - 0.5f || x >= (float)s->raw_max + 1.5f) {
+        if (x < (float)(int32_t)s->raw_min - 0.5f || x >= (float)(int32_t)s->raw_max + 1.5f) {
             return PROTO_E_RANGE;
         }
         /* round half away from zero; scaled signals are at most 24 bits wide (float exact) */

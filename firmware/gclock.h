@@ -1,0 +1,75 @@
+/* Gait clock tracker: a continuous phase and rate estimate from GAIT_CLOCK samples that
+ * arrive with jitter, loss, duplicates and reordering. Between samples the phase runs at the
+ * estimated rate (dead reckoning); a sample corrects it through a bounded slew. Reception
+ * delays are one-sided (a frame is never early), so the loop follows the upper envelope of the
+ * phase residuals: ahead-of-estimate samples (the least delayed) pull harder than late ones.
+ * Pure: time is passed in. */
+#ifndef GCLOCK_H
+#define GCLOCK_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+/* Tuning of the tracker (node parameters; defaults from gclock_config_default). */
+typedef struct gclock_config {
+    float gain_ahead;   /* share of a positive residual taken per sample (0..1] */
+    float gain_behind;  /* share of a negative residual taken per sample (0..1] */
+    float rate_gain;    /* rate trim per cycle of residual per second of sample spacing */
+    float slew_max;     /* largest correction rate, cycles per second above/below the rate */
+    float jump_min;     /* |residual| (cycles) at or above which a sample is a phase jump */
+    float latency_s;    /* fixed delay between the master's sample and reception, seconds */
+    uint32_t resync_us; /* after this silence any sequence number is accepted (restart) */
+} gclock_config_t;
+
+/* What a sample did. */
+typedef enum gclock_result {
+    GCLOCK_FIRST = 0,     /* first sample (or after reset): estimate set from it */
+    GCLOCK_TRACKED = 1,   /* residual within bounds: corrected by slew */
+    GCLOCK_JUMP = 2,      /* residual at or above jump_min, or a restart: estimate re-set */
+    GCLOCK_DUPLICATE = 3, /* sequence number already seen: ignored */
+    GCLOCK_STALE = 4,     /* older than the newest sample (reordered): ignored */
+    GCLOCK_INVALID = 5    /* NaN/Inf or out-of-range phase or rate: ignored */
+} gclock_result_t;
+
+typedef struct gclock {
+    gclock_config_t cfg;
+    bool locked;
+    uint16_t last_seq;
+    uint16_t stale_run_seq; /* sequence of the last stale sample (restart detection) */
+    uint8_t stale_run;      /* consecutive stale samples that follow one another */
+    uint64_t t_ref_us;      /* time of phase_ref */
+    uint64_t last_rx_us;    /* reception time of the last accepted sample */
+    float phase_ref;        /* estimated phase at t_ref_us, [0, 1) */
+    float rate_master;      /* the master's rate, cycles per second */
+    float rate_trim;        /* learned correction added to it */
+    float pending;          /* correction still to be slewed in, cycles */
+    float last_residual;    /* residual of the last tracked sample, cycles */
+    uint8_t gait;
+    uint8_t mode;
+} gclock_t;
+
+/* Default tuning: see firmware/README.md for the figures behind it. */
+void gclock_config_default(gclock_config_t *cfg);
+
+/* Resets the tracker to unlocked with the given tuning. */
+void gclock_init(gclock_t *g, const gclock_config_t *cfg);
+
+/* Runs the estimate forward to now_us (dead reckoning plus the slew); a time before the
+ * reference is ignored. */
+void gclock_advance(gclock_t *g, uint64_t now_us);
+
+/* Feeds one sample received at rx_us: phase [0,1), rate (cycles/s, >= 0), sequence, gait and
+ * mode. Returns what it did; ignored samples change nothing. */
+gclock_result_t gclock_sample(gclock_t *g, float phase, float rate, uint16_t seq, uint8_t gait,
+                              uint8_t mode, uint64_t rx_us);
+
+/* Estimated phase at t_us (>= the reference time) without changing the tracker. */
+float gclock_phase_at(const gclock_t *g, uint64_t t_us);
+
+/* Estimated rate in cycles per second (master rate plus trim; 0 when unlocked). */
+float gclock_rate(const gclock_t *g);
+
+/* Microseconds since the last accepted sample (UINT64_MAX when never locked). */
+uint64_t gclock_age_us(const gclock_t *g, uint64_t now_us);
+
+#endif

@@ -1,0 +1,308 @@
+/* Parameter table, checked access and the store image (see param.h). */
+#include "param.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#include "legmath.h"
+
+#define U(x) {.u32 = (x)}
+#define F(x) {.f32 = (x)}
+#define PU(idx, acc, field, lo, hi)                                                                \
+    {idx, PROTO_PTYPE_U32, acc, (uint16_t)offsetof(param_values_t, field), U(lo), U(hi), #field}
+#define PF(idx, acc, field, lo, hi)                                                                \
+    {idx, PROTO_PTYPE_F32, acc, (uint16_t)offsetof(param_values_t, field), F(lo), F(hi), #field}
+
+static const param_desc_t table[] = {
+    PU(0x0000, PARAM_RO, node_id, 1u, 127u),
+    PU(0x0001, PARAM_RO, version, PARAM_VERSION, PARAM_VERSION),
+    PU(0x0002, PARAM_PREOP, leg_index, 0u, 31u),
+    PU(0x0003, PARAM_PREOP, leg_count, 1u, 32u),
+    PU(0x0004, PARAM_PREOP, tick_us, 100u, 20000u),
+    PU(0x0010, PARAM_ANY, heartbeat_ms, 0u, 10000u),
+    PU(0x0011, PARAM_ANY, leg_state_ms, 0u, 10000u),
+    PU(0x0012, PARAM_ANY, foot_ms, 0u, 10000u),
+    PU(0x0013, PARAM_PREOP, rx_filter, 0u, 1u),
+    PU(0x0020, PARAM_ANY, clock_stale_ms, 5u, 10000u),
+    PU(0x0021, PARAM_ANY, clock_hold_ms, 10u, 30000u),
+    PU(0x0022, PARAM_ANY, clock_safe_ms, 20u, 60000u),
+    PU(0x0023, PARAM_ANY, clock_recover, 1u, 100u),
+    PF(0x0030, PARAM_ANY, gain_ahead, 0.001f, 1.0f),
+    PF(0x0031, PARAM_ANY, gain_behind, 0.0001f, 1.0f),
+    PF(0x0032, PARAM_ANY, rate_gain, 0.0f, 1.0f),
+    PF(0x0033, PARAM_ANY, slew_max, 0.001f, 1.0f),
+    PF(0x0034, PARAM_ANY, jump_min, 0.01f, 0.5f),
+    PF(0x0035, PARAM_ANY, latency_us, 0.0f, 10000.0f),
+    PF(0x0040, PARAM_PREOP, joint_rate_max, 0.1f, 50.0f),
+    PF(0x0041, PARAM_PREOP, neutral_speed, 0.001f, 1.0f),
+    PF(0x0050, PARAM_PREOP, hip_x, -2.0f, 2.0f),
+    PF(0x0051, PARAM_PREOP, hip_y, -2.0f, 2.0f),
+    PF(0x0052, PARAM_PREOP, hip_z, -2.0f, 2.0f),
+    PF(0x0053, PARAM_PREOP, hip_offset, -0.5f, 0.5f),
+    PF(0x0054, PARAM_PREOP, thigh, 0.01f, 1.0f),
+    PF(0x0055, PARAM_PREOP, calf, 0.01f, 1.0f),
+    PF(0x0058, PARAM_PREOP, neutral_x, -2.0f, 2.0f),
+    PF(0x0059, PARAM_PREOP, neutral_y, -2.0f, 2.0f),
+    PF(0x005A, PARAM_PREOP, neutral_z, -2.0f, 0.0f),
+    PF(0x0060, PARAM_PREOP, jmin[0], -3.1416f, 3.1416f),
+    PF(0x0061, PARAM_PREOP, jmin[1], -3.1416f, 3.1416f),
+    PF(0x0062, PARAM_PREOP, jmin[2], -3.1416f, 3.1416f),
+    PF(0x0063, PARAM_PREOP, jmax[0], -3.1416f, 3.1416f),
+    PF(0x0064, PARAM_PREOP, jmax[1], -3.1416f, 3.1416f),
+    PF(0x0065, PARAM_PREOP, jmax[2], -3.1416f, 3.1416f),
+    PU(0x0066, PARAM_PREOP, knee_out, 0u, 1u),
+    PF(0x0070, PARAM_PREOP, duty, 0.0f, 0.95f),
+    PU(0x0071, PARAM_PREOP, waves, 1u, 8u),
+    PF(0x0072, PARAM_ANY, step_height, 0.0f, 0.5f),
+};
+
+#define PARAM_N (sizeof(table) / sizeof(table[0]))
+
+size_t param_count(void)
+{
+    return PARAM_N;
+}
+
+const param_desc_t *param_at(size_t i)
+{
+    return i < PARAM_N ? &table[i] : NULL;
+}
+
+const param_desc_t *param_find(uint16_t index)
+{
+    for (size_t i = 0; i < PARAM_N; i++) {
+        if (table[i].index == index) {
+            return &table[i];
+        }
+    }
+    return NULL;
+}
+
+void param_defaults(param_values_t *v, uint8_t node_id, uint8_t leg_index, uint8_t leg_count,
+                    uint32_t tick_us)
+{
+    memset(v, 0, sizeof *v);
+    v->node_id = node_id;
+    v->version = PARAM_VERSION;
+    v->leg_index = leg_index;
+    v->leg_count = leg_count;
+    v->tick_us = tick_us;
+    v->heartbeat_ms = 100u; /* the message table's default cycles */
+    v->leg_state_ms = 20u;
+    v->foot_ms = 50u;
+    v->rx_filter = 1u;
+    v->clock_stale_ms = 50u; /* 5 broadcasts at 100 Hz, 2.5 at 50 Hz */
+    v->clock_hold_ms = 200u;
+    v->clock_safe_ms = 1000u;
+    v->clock_recover = 3u;
+    v->gain_ahead = 0.7f;
+    v->gain_behind = 0.005f;
+    v->rate_gain = 0.02f;
+    v->slew_max = 0.1f;
+    v->jump_min = 0.1f;
+    v->latency_us = 100.0f;
+    v->joint_rate_max = 8.0f; /* rad/s: 8 mrad per 1 ms tick */
+    v->neutral_speed = 0.05f;
+    /* A 0.2 m + 0.2 m leg on a 0.4 m x 0.2 m body (a small quadruped); boards override. */
+    v->hip_x = 0.2f;
+    v->hip_y = 0.1f;
+    v->hip_z = 0.0f;
+    v->hip_offset = 0.05f;
+    v->thigh = 0.2f;
+    v->calf = 0.2f;
+    v->neutral_x = 0.0f;
+    v->neutral_y = 0.05f;
+    v->neutral_z = -0.28f;
+    for (unsigned j = 0; j < 3u; j++) {
+        v->jmin[j] = -2.6f;
+        v->jmax[j] = 2.6f;
+    }
+    v->knee_out = 0u;
+    v->duty = 0.0f;
+    v->waves = 1u;
+    v->step_height = 0.05f;
+}
+
+static proto_param_value_t get(const param_values_t *v, const param_desc_t *d)
+{
+    proto_param_value_t out;
+    memcpy(&out, (const uint8_t *)v + d->offset, sizeof out);
+    return out;
+}
+
+static void put(param_values_t *v, const param_desc_t *d, proto_param_value_t x)
+{
+    memcpy((uint8_t *)v + d->offset, &x, sizeof x);
+}
+
+static bool in_range(const param_desc_t *d, proto_param_value_t x)
+{
+    if (d->type == PROTO_PTYPE_F32) {
+        return lm_is_finite(x.f32) && x.f32 >= d->lo.f32 && x.f32 <= d->hi.f32;
+    }
+    return x.u32 >= d->lo.u32 && x.u32 <= d->hi.u32;
+}
+
+/* The rules between parameters. */
+static bool rules_hold(const param_values_t *v)
+{
+    if (v->leg_index >= v->leg_count) {
+        return false;
+    }
+    if (!(v->clock_stale_ms < v->clock_hold_ms && v->clock_hold_ms < v->clock_safe_ms)) {
+        return false;
+    }
+    for (unsigned j = 0; j < 3u; j++) {
+        if (!(v->jmin[j] < v->jmax[j])) {
+            return false;
+        }
+    }
+    return true;
+}
+
+bool param_valid(const param_values_t *v)
+{
+    for (size_t i = 0; i < PARAM_N; i++) {
+        if (!in_range(&table[i], get(v, &table[i]))) {
+            return false;
+        }
+    }
+    return rules_hold(v);
+}
+
+proto_param_status_t param_read(const param_values_t *v, uint16_t index, uint8_t *type,
+                                proto_param_value_t *out)
+{
+    const param_desc_t *d = param_find(index);
+    if (d == NULL) {
+        return PROTO_PST_UNKNOWN_INDEX;
+    }
+    *type = d->type;
+    *out = get(v, d);
+    return PROTO_PST_OK;
+}
+
+static bool state_allows(uint8_t access, uint8_t state)
+{
+    switch (access) {
+    case PARAM_PREOP:
+        return state == PROTO_STATE_PREOP;
+    case PARAM_ANY:
+        return state != PROTO_STATE_INIT && state != PROTO_STATE_ESTOP;
+    default:
+        return false;
+    }
+}
+
+proto_param_status_t param_write(param_values_t *v, uint16_t index, uint8_t type,
+                                 proto_param_value_t value, uint8_t state)
+{
+    const param_desc_t *d = param_find(index);
+    if (d == NULL) {
+        return PROTO_PST_UNKNOWN_INDEX;
+    }
+    if (d->access == PARAM_RO) {
+        return PROTO_PST_READ_ONLY;
+    }
+    if (!state_allows(d->access, state)) {
+        return PROTO_PST_WRONG_STATE;
+    }
+    if (type != d->type) {
+        return PROTO_PST_WRONG_TYPE;
+    }
+    if (d->type == PROTO_PTYPE_F32 && !lm_is_finite(value.f32)) {
+        return PROTO_PST_NOT_FINITE;
+    }
+    if (!in_range(d, value)) {
+        return PROTO_PST_OUT_OF_RANGE;
+    }
+    param_values_t trial = *v;
+    put(&trial, d, value);
+    if (!rules_hold(&trial)) {
+        return PROTO_PST_OUT_OF_RANGE;
+    }
+    *v = trial;
+    return PROTO_PST_OK;
+}
+
+/* ---- store image: magic, version, count, values in table order, CRC-32 ---------------- */
+
+#define IMAGE_MAGIC  0x4C474E50u /* "PNGL" little-endian: leg node parameters */
+#define IMAGE_HEADER 12u
+
+static void put32(uint8_t *p, uint32_t x)
+{
+    p[0] = (uint8_t)x;
+    p[1] = (uint8_t)(x >> 8);
+    p[2] = (uint8_t)(x >> 16);
+    p[3] = (uint8_t)(x >> 24);
+}
+
+static uint32_t get32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) |
+           ((uint32_t)p[3] << 24);
+}
+
+uint32_t param_crc32(const uint8_t *data, size_t len)
+{
+    uint32_t crc = 0xFFFFFFFFu;
+    for (size_t i = 0; i < len; i++) {
+        crc ^= data[i];
+        for (unsigned b = 0; b < 8u; b++) {
+            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+        }
+    }
+    return ~crc;
+}
+
+size_t param_image_size(void)
+{
+    return IMAGE_HEADER + 4u * PARAM_N + 4u;
+}
+
+size_t param_image_build(const param_values_t *v, uint8_t *buf, size_t cap)
+{
+    size_t n = param_image_size();
+    if (cap < n) {
+        return 0;
+    }
+    put32(buf, IMAGE_MAGIC);
+    put32(buf + 4, PARAM_VERSION);
+    put32(buf + 8, (uint32_t)PARAM_N);
+    for (size_t i = 0; i < PARAM_N; i++) {
+        put32(buf + IMAGE_HEADER + 4u * i, get(v, &table[i]).u32);
+    }
+    put32(buf + n - 4u, param_crc32(buf, n - 4u));
+    return n;
+}
+
+param_load_t param_image_load(param_values_t *v, const uint8_t *buf, size_t len)
+{
+    size_t n = param_image_size();
+    if (len < n) {
+        return PARAM_LOAD_CORRUPT;
+    }
+    bool blank = true;
+    for (size_t i = 0; i < n && blank; i++) {
+        blank = buf[i] == 0xFFu;
+    }
+    if (blank) {
+        return PARAM_LOAD_BLANK;
+    }
+    if (get32(buf) != IMAGE_MAGIC || get32(buf + 4) != PARAM_VERSION ||
+        get32(buf + 8) != (uint32_t)PARAM_N || get32(buf + n - 4u) != param_crc32(buf, n - 4u)) {
+        return PARAM_LOAD_CORRUPT;
+    }
+    param_values_t trial = *v;
+    for (size_t i = 0; i < PARAM_N; i++) {
+        proto_param_value_t x = {.u32 = get32(buf + IMAGE_HEADER + 4u * i)};
+        put(&trial, &table[i], x);
+    }
+    trial.node_id = v->node_id;
+    if (!param_valid(&trial)) {
+        return PARAM_LOAD_CORRUPT;
+    }
+    *v = trial;
+    return PARAM_LOAD_OK;
+}

@@ -1,0 +1,115 @@
+/* The node's parameter table (geometry, limits, neutral stance, timeouts, rates, tracker
+ * tuning, gait overrides), its checked read/write service and the CRC-protected store image.
+ * A refused write changes nothing. */
+#ifndef PARAM_H
+#define PARAM_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "legproto.h"
+
+/* Who may write a parameter, and when. */
+typedef enum param_access {
+    PARAM_RO = 0,    /* never written over the bus */
+    PARAM_PREOP = 1, /* only in PREOP (geometry and anything that moves the feet) */
+    PARAM_ANY = 2    /* in PREOP, STANDING, WALKING, SAFE and FAULT (not INIT, ESTOP) */
+} param_access_t;
+
+/* Every parameter, physical units in the names' comments. All fields are 4 bytes. */
+typedef struct param_values {
+    uint32_t node_id;     /* 0x0000 RO */
+    uint32_t version;     /* 0x0001 RO: layout version of the table and the store image */
+    uint32_t leg_index;   /* 0x0002 place in the gait's leg order */
+    uint32_t leg_count;   /* 0x0003 legs of the robot */
+    uint32_t tick_us;     /* 0x0004 control tick (us); applies at the next init */
+    uint32_t heartbeat_ms; /* 0x0010 HEARTBEAT period, 0 = off */
+    uint32_t leg_state_ms; /* 0x0011 LEG_STATE period, 0 = off */
+    uint32_t foot_ms;      /* 0x0012 FOOT period, 0 = off */
+    uint32_t rx_filter;    /* 0x0013 1: install acceptance filters, 0: accept all, count */
+    uint32_t clock_stale_ms; /* 0x0020 ladder: clock age that flags dead reckoning */
+    uint32_t clock_hold_ms;  /* 0x0021 ladder: finish swing, hold support */
+    uint32_t clock_safe_ms;  /* 0x0022 ladder: move to neutral, state SAFE */
+    uint32_t clock_recover;  /* 0x0023 consecutive good samples that end SAFE */
+    float gain_ahead;        /* 0x0030 tracker gain for samples ahead of the estimate */
+    float gain_behind;       /* 0x0031 tracker gain for samples behind it */
+    float rate_gain;         /* 0x0032 tracker rate trim gain */
+    float slew_max;          /* 0x0033 cycles/s: largest phase correction rate */
+    float jump_min;          /* 0x0034 cycles: residual treated as a phase jump */
+    float latency_us;        /* 0x0035 us: sample-to-reception delay compensated */
+    float joint_rate_max;    /* 0x0040 rad/s: joint speed limit of the output stage */
+    float neutral_speed;     /* 0x0041 m/s: foot speed when moving to neutral stance */
+    float hip_x;             /* 0x0050 m: hip mount in the body frame (x fwd, y left, z up) */
+    float hip_y;             /* 0x0051 m */
+    float hip_z;             /* 0x0052 m */
+    float hip_offset;        /* 0x0053 m: hip Z to hip X axis offset along the leg's side */
+    float thigh;             /* 0x0054 m */
+    float calf;              /* 0x0055 m */
+    float neutral_x;         /* 0x0058 m: neutral foothold from the hip mount, body axes */
+    float neutral_y;         /* 0x0059 m */
+    float neutral_z;         /* 0x005A m (negative: below the hip) */
+    float jmin[3];           /* 0x0060..0x0062 rad: joint lower limits */
+    float jmax[3];           /* 0x0063..0x0065 rad: joint upper limits */
+    uint32_t knee_out;       /* 0x0066 knee bend direction: 0 = backward, 1 = forward */
+    float duty;              /* 0x0070 duty factor override, 0 = the gait's default */
+    uint32_t waves;          /* 0x0071 waves for caterpillar/centipede */
+    float step_height;       /* 0x0072 m: default step height until MOTION says otherwise */
+} param_values_t;
+
+#define PARAM_VERSION 1u
+
+/* One row of the table. */
+typedef struct param_desc {
+    uint16_t index;
+    uint8_t type;   /* proto_param_type_t */
+    uint8_t access; /* param_access_t */
+    uint16_t offset; /* offsetof in param_values_t */
+    proto_param_value_t lo, hi; /* inclusive range */
+    const char *name;
+} param_desc_t;
+
+/* Number of parameters and the i-th row (NULL past the end). */
+size_t param_count(void);
+const param_desc_t *param_at(size_t i);
+/* The row of an index, or NULL when there is none. */
+const param_desc_t *param_find(uint16_t index);
+
+/* Fills v with the defaults (node id, leg index and count and tick from the caller). */
+void param_defaults(param_values_t *v, uint8_t node_id, uint8_t leg_index, uint8_t leg_count,
+                    uint32_t tick_us);
+
+/* Reads a parameter: PROTO_PST_OK with its type and value, or UNKNOWN_INDEX. */
+proto_param_status_t param_read(const param_values_t *v, uint16_t index, uint8_t *type,
+                                proto_param_value_t *out);
+
+/* Writes a parameter in node state `state` (proto_state_t): OK, or UNKNOWN_INDEX, READ_ONLY,
+ * WRONG_STATE, WRONG_TYPE, NOT_FINITE, OUT_OF_RANGE (own range or a rule between parameters,
+ * e.g. the ladder order); on any refusal v is unchanged. */
+proto_param_status_t param_write(param_values_t *v, uint16_t index, uint8_t type,
+                                 proto_param_value_t value, uint8_t state);
+
+/* True when every value is in range and the rules between parameters hold. */
+bool param_valid(const param_values_t *v);
+
+/* Bytes of the store image: header, values, CRC-32. */
+size_t param_image_size(void);
+
+/* Writes the image of v into buf; returns its size, 0 when cap is too small. */
+size_t param_image_build(const param_values_t *v, uint8_t *buf, size_t cap);
+
+/* What loading a store image found. */
+typedef enum param_load {
+    PARAM_LOAD_OK = 0,     /* image valid: values loaded */
+    PARAM_LOAD_BLANK = 1,  /* erased store (all 0xFF): defaults kept, not a fault */
+    PARAM_LOAD_CORRUPT = 2 /* bad magic, version, length, CRC or value: defaults kept */
+} param_load_t;
+
+/* Loads an image into v (v untouched unless PARAM_LOAD_OK). The node id of v is kept: it
+ * comes from the board, not the store. */
+param_load_t param_image_load(param_values_t *v, const uint8_t *buf, size_t len);
+
+/* CRC-32 (IEEE 802.3, reflected, init and final xor 0xFFFFFFFF) of len bytes. */
+uint32_t param_crc32(const uint8_t *data, size_t len);
+
+#endif

@@ -6,12 +6,22 @@
 
 #include "legmath.h"
 
-#define U(x) {.u32 = (x)}
-#define F(x) {.f32 = (x)}
+#define U(x)                                                                                       \
+    {                                                                                              \
+        .u32 = (x)                                                                                 \
+    }
+#define F(x)                                                                                       \
+    {                                                                                              \
+        .f32 = (x)                                                                                 \
+    }
 #define PU(idx, acc, field, lo, hi)                                                                \
-    {idx, PROTO_PTYPE_U32, acc, (uint16_t)offsetof(param_values_t, field), U(lo), U(hi), #field}
+    {                                                                                              \
+        idx, PROTO_PTYPE_U32, acc, (uint16_t)offsetof(param_values_t, field), U(lo), U(hi), #field \
+    }
 #define PF(idx, acc, field, lo, hi)                                                                \
-    {idx, PROTO_PTYPE_F32, acc, (uint16_t)offsetof(param_values_t, field), F(lo), F(hi), #field}
+    {                                                                                              \
+        idx, PROTO_PTYPE_F32, acc, (uint16_t)offsetof(param_values_t, field), F(lo), F(hi), #field \
+    }
 
 static const param_desc_t table[] = {
     PU(0x0000, PARAM_RO, node_id, 1u, 127u),
@@ -38,19 +48,19 @@ static const param_desc_t table[] = {
     PF(0x0050, PARAM_PREOP, hip_x, -2.0f, 2.0f),
     PF(0x0051, PARAM_PREOP, hip_y, -2.0f, 2.0f),
     PF(0x0052, PARAM_PREOP, hip_z, -2.0f, 2.0f),
-    PF(0x0053, PARAM_PREOP, hip_offset, -0.5f, 0.5f),
+    PF(0x0053, PARAM_PREOP, abd_offset, -0.5f, 0.5f),
     PF(0x0054, PARAM_PREOP, thigh, 0.01f, 1.0f),
     PF(0x0055, PARAM_PREOP, calf, 0.01f, 1.0f),
     PF(0x0058, PARAM_PREOP, neutral_x, -2.0f, 2.0f),
     PF(0x0059, PARAM_PREOP, neutral_y, -2.0f, 2.0f),
-    PF(0x005A, PARAM_PREOP, neutral_z, -2.0f, 0.0f),
+    PF(0x005A, PARAM_PREOP, body_height, 0.01f, 2.0f),
     PF(0x0060, PARAM_PREOP, jmin[0], -3.1416f, 3.1416f),
     PF(0x0061, PARAM_PREOP, jmin[1], -3.1416f, 3.1416f),
     PF(0x0062, PARAM_PREOP, jmin[2], -3.1416f, 3.1416f),
     PF(0x0063, PARAM_PREOP, jmax[0], -3.1416f, 3.1416f),
     PF(0x0064, PARAM_PREOP, jmax[1], -3.1416f, 3.1416f),
     PF(0x0065, PARAM_PREOP, jmax[2], -3.1416f, 3.1416f),
-    PU(0x0066, PARAM_PREOP, knee_out, 0u, 1u),
+    PU(0x0066, PARAM_PREOP, knee_forward, 0u, 1u),
     PF(0x0070, PARAM_PREOP, duty, 0.0f, 0.95f),
     PU(0x0071, PARAM_PREOP, waves, 1u, 8u),
     PF(0x0072, PARAM_ANY, step_height, 0.0f, 0.5f),
@@ -103,21 +113,28 @@ void param_defaults(param_values_t *v, uint8_t node_id, uint8_t leg_index, uint8
     v->latency_us = 100.0f;
     v->joint_rate_max = 8.0f; /* rad/s: 8 mrad per 1 ms tick */
     v->neutral_speed = 0.05f;
-    /* A 0.2 m + 0.2 m leg on a 0.4 m x 0.2 m body (a small quadruped); boards override. */
-    v->hip_x = 0.2f;
-    v->hip_y = 0.1f;
+    /* A 0.2 m + 0.2 m leg on a 0.4 m x 0.2 m body, hips placed by leg order (left side hind
+     * to front, then right side); boards override. */
+    unsigned half = leg_count >= 2u ? leg_count / 2u : 1u;
+    bool left = leg_index < half || leg_count < 2u;
+    unsigned k = leg_index % half;
+    float side = left ? 1.0f : -1.0f;
+    v->hip_x = half > 1u ? -0.2f + 0.4f * (float)k / (float)(half - 1u) : 0.0f;
+    v->hip_y = 0.1f * side;
     v->hip_z = 0.0f;
-    v->hip_offset = 0.05f;
+    v->abd_offset = 0.05f * side;
     v->thigh = 0.2f;
     v->calf = 0.2f;
-    v->neutral_x = 0.0f;
-    v->neutral_y = 0.05f;
-    v->neutral_z = -0.28f;
-    for (unsigned j = 0; j < 3u; j++) {
-        v->jmin[j] = -2.6f;
-        v->jmax[j] = 2.6f;
-    }
-    v->knee_out = 0u;
+    v->neutral_x = v->hip_x;
+    v->neutral_y = v->hip_y + v->abd_offset;
+    v->body_height = 0.28f;
+    v->jmin[0] = -0.8f;
+    v->jmax[0] = 0.8f;
+    v->jmin[1] = -2.0f;
+    v->jmax[1] = 2.0f;
+    v->jmin[2] = 0.0f;
+    v->jmax[2] = 2.8f;
+    v->knee_forward = 1u;
     v->duty = 0.0f;
     v->waves = 1u;
     v->step_height = 0.05f;
@@ -240,8 +257,7 @@ static void put32(uint8_t *p, uint32_t x)
 
 static uint32_t get32(const uint8_t *p)
 {
-    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) |
-           ((uint32_t)p[3] << 24);
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 
 uint32_t param_crc32(const uint8_t *data, size_t len)

@@ -19,15 +19,15 @@ typedef enum param_access {
 
 /* Every parameter, physical units in the names' comments. All fields are 4 bytes. */
 typedef struct param_values {
-    uint32_t node_id;     /* 0x0000 RO */
-    uint32_t version;     /* 0x0001 RO: layout version of the table and the store image */
-    uint32_t leg_index;   /* 0x0002 place in the gait's leg order */
-    uint32_t leg_count;   /* 0x0003 legs of the robot */
-    uint32_t tick_us;     /* 0x0004 control tick (us); applies at the next init */
-    uint32_t heartbeat_ms; /* 0x0010 HEARTBEAT period, 0 = off */
-    uint32_t leg_state_ms; /* 0x0011 LEG_STATE period, 0 = off */
-    uint32_t foot_ms;      /* 0x0012 FOOT period, 0 = off */
-    uint32_t rx_filter;    /* 0x0013 1: install acceptance filters, 0: accept all, count */
+    uint32_t node_id;        /* 0x0000 RO */
+    uint32_t version;        /* 0x0001 RO: layout version of the table and the store image */
+    uint32_t leg_index;      /* 0x0002 place in the gait's leg order */
+    uint32_t leg_count;      /* 0x0003 legs of the robot */
+    uint32_t tick_us;        /* 0x0004 control tick (us); applies at the next init */
+    uint32_t heartbeat_ms;   /* 0x0010 HEARTBEAT period, 0 = off */
+    uint32_t leg_state_ms;   /* 0x0011 LEG_STATE period, 0 = off */
+    uint32_t foot_ms;        /* 0x0012 FOOT period, 0 = off */
+    uint32_t rx_filter;      /* 0x0013 1: install acceptance filters, 0: accept all, count */
     uint32_t clock_stale_ms; /* 0x0020 ladder: clock age that flags dead reckoning */
     uint32_t clock_hold_ms;  /* 0x0021 ladder: finish swing, hold support */
     uint32_t clock_safe_ms;  /* 0x0022 ladder: move to neutral, state SAFE */
@@ -43,15 +43,15 @@ typedef struct param_values {
     float hip_x;             /* 0x0050 m: hip mount in the body frame (x fwd, y left, z up) */
     float hip_y;             /* 0x0051 m */
     float hip_z;             /* 0x0052 m */
-    float hip_offset;        /* 0x0053 m: hip Z to hip X axis offset along the leg's side */
+    float abd_offset;        /* 0x0053 m: hip Z axis to leg plane, along the side (+y left) */
     float thigh;             /* 0x0054 m */
     float calf;              /* 0x0055 m */
-    float neutral_x;         /* 0x0058 m: neutral foothold from the hip mount, body axes */
+    float neutral_x;         /* 0x0058 m: neutral foothold, body frame */
     float neutral_y;         /* 0x0059 m */
-    float neutral_z;         /* 0x005A m (negative: below the hip) */
+    float body_height;       /* 0x005A m: body height until MOTION says otherwise */
     float jmin[3];           /* 0x0060..0x0062 rad: joint lower limits */
     float jmax[3];           /* 0x0063..0x0065 rad: joint upper limits */
-    uint32_t knee_out;       /* 0x0066 knee bend direction: 0 = backward, 1 = forward */
+    uint32_t knee_forward;   /* 0x0066 knee bend direction: 0 = backward, 1 = forward */
     float duty;              /* 0x0070 duty factor override, 0 = the gait's default */
     uint32_t waves;          /* 0x0071 waves for caterpillar/centipede */
     float step_height;       /* 0x0072 m: default step height until MOTION says otherwise */
@@ -62,9 +62,9 @@ typedef struct param_values {
 /* One row of the table. */
 typedef struct param_desc {
     uint16_t index;
-    uint8_t type;   /* proto_param_type_t */
-    uint8_t access; /* param_access_t */
-    uint16_t offset; /* offsetof in param_values_t */
+    uint8_t type;               /* proto_param_type_t */
+    uint8_t access;             /* param_access_t */
+    uint16_t offset;            /* offsetof in param_values_t */
     proto_param_value_t lo, hi; /* inclusive range */
     const char *name;
 } param_desc_t;

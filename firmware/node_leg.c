@@ -1,0 +1,259 @@
+/* The node's leg (see node_leg.h). */
+#include "node_leg.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "legmath.h"
+
+#define NODE_LEG_OFF_EPS     1e-3f  /* cycles: offsets closer than this are the same clock */
+#define NODE_LEG_NEUTRAL_EPS 1e-4f  /* m: the foot is at the neutral stance */
+#define NODE_LEG_PERIOD_MAX  100.0f /* s: gait period used while the clock stands still */
+
+void node_leg_default_cmd(const param_values_t *p, traj_cmd_t *cmd)
+{
+    cmd->vx = 0.0f;
+    cmd->vy = 0.0f;
+    cmd->yaw_rate = 0.0f;
+    cmd->body_height = p->body_height;
+    cmd->step_height = p->step_height;
+}
+
+/* Library gait `id` for this robot with the duty override, triggers moved by -off so that it
+ * is expressed in the leg clock frame. False when the library has no such gait. */
+static bool gait_for(const param_values_t *p, uint8_t id, float off, gait_t *out)
+{
+    if (gait_lookup((gait_id_t)id, (uint8_t)p->leg_count, (int8_t)p->waves, out) != GAIT_OK) {
+        return false;
+    }
+    if (id != GAIT_STAND && p->duty > 0.0f) {
+        (void)gait_set_duty(out, p->duty);
+    }
+    for (unsigned i = 0; i < out->leg_count && i < GAIT_MAX_LEGS; i++) {
+        out->legs[i].trigger = lm_wrap01(out->legs[i].trigger - off);
+    }
+    return true;
+}
+
+bool node_leg_setup(node_leg_t *leg, const param_values_t *p)
+{
+    memset(leg, 0, sizeof *leg);
+    leg->geom.hip[0] = p->hip_x;
+    leg->geom.hip[1] = p->hip_y;
+    leg->geom.hip[2] = p->hip_z;
+    leg->geom.abd_offset = p->abd_offset;
+    leg->geom.thigh = p->thigh;
+    leg->geom.calf = p->calf;
+    for (unsigned j = 0; j < 3u; j++) {
+        leg->geom.q_min[j] = p->jmin[j];
+        leg->geom.q_max[j] = p->jmax[j];
+    }
+    leg->geom.knee_dir = p->knee_forward ? LEG_KNEE_FORWARD : LEG_KNEE_BACKWARD;
+    leg->traj_cfg.neutral[0] = p->neutral_x;
+    leg->traj_cfg.neutral[1] = p->neutral_y;
+    leg->traj_cfg.height_rate_max = p->neutral_speed;
+    node_leg_default_cmd(p, &leg->cmd);
+    leg->rate_hold = 1.0f;
+    leg->mode = NODE_LEG_IDLE;
+    leg->cur_id = GAIT_STAND;
+    bool ok = gait_for(p, GAIT_STAND, 0.0f, &leg->cur);
+    return ok && leg_geom_check(&leg->geom) == LEG_IK_OK;
+}
+
+void node_leg_seed(node_leg_t *leg, const float q[3])
+{
+    for (unsigned j = 0; j < 3u; j++) {
+        leg->q_cmd[j] = lm_is_finite(q[j]) ? q[j] : 0.0f;
+        leg->q_goal[j] = leg->q_cmd[j];
+    }
+    leg->q_valid = true;
+    (void)leg_fk(&leg->geom, leg->q_cmd, leg->foot);
+}
+
+void node_leg_idle(node_leg_t *leg)
+{
+    leg->mode = NODE_LEG_IDLE;
+    leg->in_transition = false;
+}
+
+void node_leg_approach(node_leg_t *leg, const param_values_t *p, const traj_cmd_t *cmd)
+{
+    (void)p;
+    leg->mode = NODE_LEG_APPROACH;
+    leg->cmd = *cmd;
+    leg->in_transition = false;
+    leg->neutral_reached = false;
+    if (leg->q_valid) {
+        (void)leg_fk(&leg->geom, leg->q_cmd, leg->foot);
+    }
+}
+
+void node_leg_start_gait(node_leg_t *leg, const traj_cmd_t *cmd, float phase)
+{
+    leg->mode = NODE_LEG_GAIT;
+    leg->cmd = *cmd;
+    (void)traj_leg_init(&leg->traj, &leg->traj_cfg, cmd);
+    leg->in_transition = false;
+    leg->cur_off = 0.0f;
+    leg->off = 0.0f;
+    leg->clock = lm_wrap01(phase);
+    /* cur stays the stand gait set up by node_leg_setup or the last transition to stand. */
+    leg->cur_id = GAIT_STAND;
+}
+
+bool node_leg_standing(const node_leg_t *leg)
+{
+    return leg->mode != NODE_LEG_GAIT || (!leg->in_transition && leg->cur_id == GAIT_STAND);
+}
+
+/* Moves the foot target towards the neutral stance by at most speed * dt. */
+static void approach_step(node_leg_t *leg, const param_values_t *p, float dt)
+{
+    float goal[3] = {p->neutral_x, p->neutral_y, -leg->cmd.body_height};
+    float d[3], dist2 = 0.0f;
+    for (unsigned i = 0; i < 3u; i++) {
+        d[i] = goal[i] - leg->foot[i];
+        dist2 += d[i] * d[i];
+    }
+    float dist = sqrtf(dist2);
+    float step = p->neutral_speed * dt;
+    if (dist <= step || dist < NODE_LEG_NEUTRAL_EPS) {
+        memcpy(leg->foot, goal, sizeof goal);
+        leg->neutral_reached = true;
+        return;
+    }
+    for (unsigned i = 0; i < 3u; i++) {
+        leg->foot[i] += d[i] * (step / dist);
+    }
+}
+
+/* Plans a transition from the current gait to (id, off); falls back to a direct switch when the
+ * locomotion core refuses (the output limiter then keeps the joints continuous, flagged). */
+static void plan(node_leg_t *leg, const param_values_t *p, uint8_t id, float off,
+                 uint32_t *transitions)
+{
+    gait_t b;
+    if (!gait_for(p, id, off, &b)) {
+        return; /* unknown for this robot: the frame check refuses such gaits before */
+    }
+    if (id == GAIT_STAND && leg->cur_id == GAIT_STAND) {
+        leg->cur = b; /* no steps: an offset does not move any foot */
+        leg->cur_off = off;
+        return;
+    }
+    uint8_t k = gait_transition_steps(&leg->cur, &b);
+    gait_status_t st = GAIT_ERR_MISMATCH;
+    if (k > 0u) {
+        st = gait_transition_plan_leg(&leg->cur, &b, (uint8_t)p->leg_index, leg->clock, k,
+                                      &leg->plan);
+    }
+    (*transitions)++;
+    if (st != GAIT_OK) {
+        leg->cur = b;
+        leg->cur_id = id;
+        leg->cur_off = off;
+        return;
+    }
+    leg->in_transition = true;
+    leg->plan_id = id;
+    leg->plan_off = off;
+    leg->plan_u = 0.0f;
+}
+
+static void advance_clock(node_leg_t *leg, const node_leg_input_t *in)
+{
+    float before = leg->clock;
+    if (in->rate >= NODE_LEG_RATE_MIN) {
+        leg->rate_hold = in->rate;
+    }
+    if (in->jumped) {
+        /* The clock keeps running; the offset absorbs the jump and a transition follows. */
+        leg->clock = lm_wrap01(leg->clock + in->rate * in->dt);
+        leg->off = lm_wrap01(in->phase - leg->clock);
+    } else if (in->rate < NODE_LEG_RATE_MIN && leg->timing.stage == GAIT_STAGE_TRANSFER) {
+        /* The master stopped the clock mid-swing: finish the swing at the last rate. */
+        leg->clock = lm_wrap01(leg->clock + leg->rate_hold * in->dt);
+        leg->off = lm_wrap01(in->phase - leg->clock);
+        leg->cur_off = leg->off; /* the same gait, expressed on the moved clock */
+    } else {
+        leg->clock = lm_wrap01(in->phase - leg->off);
+    }
+    if (leg->in_transition) {
+        float du = lm_wrap_half(leg->clock - before);
+        leg->plan_u += du > 0.0f ? du : 0.0f;
+    }
+}
+
+static void gait_step(node_leg_t *leg, const param_values_t *p, const node_leg_input_t *in,
+                      uint32_t *transitions)
+{
+    advance_clock(leg, in);
+    uint8_t want = in->gait;
+    uint8_t have = leg->in_transition ? leg->plan_id : leg->cur_id;
+    float have_off = leg->in_transition ? leg->plan_off : leg->cur_off;
+    bool off_moved = fabsf(lm_wrap_half(leg->off - have_off)) > NODE_LEG_OFF_EPS;
+    if (!leg->in_transition && (want != have || off_moved)) {
+        plan(leg, p, want, leg->off, transitions);
+    }
+    if (leg->in_transition) {
+        bool done = gait_transition_leg_timing(&leg->plan, leg->plan_u, &leg->timing);
+        if (done) {
+            gait_t b;
+            if (gait_for(p, leg->plan_id, leg->plan_off, &b)) {
+                leg->cur = b;
+            }
+            leg->cur_id = leg->plan_id;
+            leg->cur_off = leg->plan_off;
+            leg->in_transition = false;
+        }
+    }
+    if (!leg->in_transition) {
+        gait_leg_timing(gait_leg(&leg->cur, (uint8_t)p->leg_index), leg->clock, &leg->timing);
+    }
+    float rate = in->rate >= NODE_LEG_RATE_MIN ? in->rate : leg->rate_hold;
+    float period = rate > 1.0f / NODE_LEG_PERIOD_MAX ? 1.0f / rate : NODE_LEG_PERIOD_MAX;
+    leg->cmd = in->cmd;
+    (void)traj_update(&leg->traj, &leg->traj_cfg, &leg->timing, &leg->cmd, period, in->dt,
+                      leg->foot);
+}
+
+uint8_t node_leg_step(node_leg_t *leg, const param_values_t *p, const node_leg_input_t *in,
+                      uint32_t *transitions)
+{
+    uint8_t flags = 0;
+    if (leg->mode == NODE_LEG_IDLE) {
+        return 0;
+    }
+    if (leg->mode == NODE_LEG_APPROACH) {
+        leg->cmd.body_height = in->cmd.body_height;
+        approach_step(leg, p, in->dt);
+    } else {
+        gait_step(leg, p, in, transitions);
+        if (leg->in_transition) {
+            flags |= NODE_FLAG_TRANSITION;
+        }
+    }
+    leg->ik_status = leg_ik_solve(&leg->geom, leg->foot, leg->q_goal);
+    leg->clamp_flags = 0;
+    for (unsigned j = 0; j < 3u && (leg->ik_status & LEG_IK_JOINT_LIMIT) != 0u; j++) {
+        if (leg->q_goal[j] <= leg->geom.q_min[j] || leg->q_goal[j] >= leg->geom.q_max[j]) {
+            leg->clamp_flags |= (uint8_t)(PROTO_LEGF_CLAMP_J0 << j);
+        }
+    }
+    if (leg->ik_status != LEG_IK_OK) {
+        flags |= NODE_FLAG_IK_CLAMPED;
+    }
+    if (!leg->q_valid) {
+        node_leg_seed(leg, leg->q_goal);
+    }
+    float step_max = p->joint_rate_max * in->dt;
+    for (unsigned j = 0; j < 3u; j++) {
+        bool clamped = false;
+        float d = lm_clamp(leg->q_goal[j] - leg->q_cmd[j], -step_max, step_max, &clamped);
+        leg->q_cmd[j] += d;
+        if (clamped) {
+            flags |= NODE_FLAG_RATE_LIMITED;
+        }
+    }
+    return flags;
+}

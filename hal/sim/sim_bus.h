@@ -16,7 +16,7 @@
 #define SIM_TX_QUEUE    16u   /* frames a port may have waiting for the bus */
 #define SIM_PENDING_MAX 1024u /* frames scheduled to become ready (jitter) */
 #define SIM_STORE_MAX   1024u /* bytes of parameter store per port */
-#define SIM_LOG_MAX     4096u /* frames kept in the bus log (ring) */
+#define SIM_LOG_MAX     256u  /* frames kept in the bus log (ring) */
 
 /* How a frame's length on the wire is computed. */
 typedef enum sim_bit_timing {

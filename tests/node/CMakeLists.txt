@@ -3,3 +3,5 @@
 if(NOT CMAKE_CROSSCOMPILING)
   leg_add_test(test_sim_bus LABELS unit SOURCES test_sim_bus.c LIBS leghal_sim)
 endif()
+leg_add_test(test_node_matrix LABELS property SOURCES test_node_matrix.c node_harness.c
+             LIBS legfw leghal_sim)

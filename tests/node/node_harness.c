@@ -1,0 +1,162 @@
+/* Test harness for the node on hal/sim (see node_harness.h). */
+#include "node_harness.h"
+
+#include <math.h>
+#include <string.h>
+
+static void on_rx(void *user, const proto_frame_t *f, uint64_t t_us)
+{
+    (void)node_on_frame(user, f, t_us);
+}
+
+static void on_tap(void *user, const proto_frame_t *f, uint64_t t_us)
+{
+    harness_t *h = user;
+    (void)t_us;
+    if ((f->flags & PROTO_FRAME_EXT) != 0u || f->id > 0x7FFu) {
+        return;
+    }
+    uint8_t fc = PROTO_ID_FC(f->id);
+    h->fc_seen[fc]++;
+    if (fc == PROTO_FC_EMCY) {
+        proto_emcy_t e;
+        if (proto_unpack_emcy(f, &e) == PROTO_OK) {
+            if (e.action == PROTO_EMCY_SET) {
+                h->emcy_set++;
+            } else {
+                h->emcy_clear++;
+            }
+        }
+    } else if (fc == PROTO_FC_PARAM_RESP) {
+        if (proto_unpack_param_resp(f, &h->last_resp) == PROTO_OK) {
+            h->resp_count++;
+        }
+    }
+}
+
+void h_init(harness_t *h, unsigned n, unsigned leg_count, uint32_t clock_hz, uint32_t motion_hz,
+            uint64_t seed)
+{
+    memset(h, 0, sizeof *h);
+    sim_bus_init(&h->bus, 1000000u, SIM_BITS_EXACT, seed);
+    sim_bus_set_tap(&h->bus, on_tap, h);
+    sim_master_init(&h->master, &h->bus, clock_hz, motion_hz);
+    h->n = n > H_MAX_NODES ? H_MAX_NODES : n;
+    h->tick_us = 1000u;
+    for (unsigned i = 0; i < h->n; i++) {
+        h->port[i] = sim_bus_attach(&h->bus, on_rx, &h->node[i], 512u);
+        hal_t hal = sim_port_hal(h->port[i]);
+        node_config_t cfg;
+        node_config_default(&cfg, (uint8_t)(i + 1u), (uint8_t)i, (uint8_t)leg_count);
+        (void)node_init(&h->node[i], &hal, &cfg, 0u);
+        h->last[i] = NODE_INIT;
+    }
+}
+
+static void record(harness_t *h)
+{
+    for (unsigned i = 0; i < h->n; i++) {
+        node_status_t s;
+        node_get_status(&h->node[i], &s);
+        if (s.state != h->last[i]) {
+            if (h->nchange < H_MAX_CHANGES) {
+                h_change_t *c = &h->change[h->nchange++];
+                c->t_us = h->now_us;
+                c->node = (uint8_t)i;
+                c->from = h->last[i];
+                c->to = s.state;
+            }
+            h->last[i] = s.state;
+        }
+        if ((s.flags & NODE_FLAG_RATE_LIMITED) != 0u) {
+            h->limited_ticks++;
+        }
+        if (h->port[i]->stats.max_joint_step > h->step_max) {
+            h->step_max = h->port[i]->stats.max_joint_step;
+        }
+        if (h->measure && (s.flags & NODE_FLAG_CLOCK_LOCKED) != 0u) {
+            double e = (double)s.phase - sim_master_phase(&h->master, h->now_us);
+            e -= floor(e + 0.5);
+            h->err_sum2 += e * e;
+            h->err_n++;
+            if (fabs(e) > h->err_max) {
+                h->err_max = fabs(e);
+            }
+        }
+    }
+}
+
+void h_run(harness_t *h, uint64_t duration_us)
+{
+    uint64_t end = h->now_us + duration_us;
+    while (h->now_us < end) {
+        h->now_us += h->tick_us;
+        sim_bus_run_until(&h->bus, h->now_us);
+        sim_master_poll(&h->master, h->now_us);
+        for (unsigned i = 0; i < h->n; i++) {
+            node_tick(&h->node[i], h->now_us);
+        }
+        record(h);
+    }
+}
+
+bool h_start(harness_t *h, uint8_t gait, double rate, uint64_t settle_us)
+{
+    h->master.gait = gait;
+    sim_master_set_rate(&h->master, h->now_us, rate);
+    sim_master_run(&h->master, true, h->now_us);
+    h_run(h, 200000u);
+    (void)sim_master_cmd(&h->master, 0, PROTO_CMD_START);
+    h_run(h, settle_us);
+    bool ok = true;
+    for (unsigned i = 0; i < h->n; i++) {
+        node_status_t s = h_status(h, i);
+        ok = ok && (s.state == NODE_STANDING || s.state == NODE_WALKING);
+    }
+    return ok;
+}
+
+void h_measure(harness_t *h, bool on)
+{
+    h->measure = on;
+    h->err_sum2 = 0.0;
+    h->err_max = 0.0;
+    h->err_n = 0;
+    h->step_max = 0.0f;
+    h->limited_ticks = 0;
+    for (unsigned i = 0; i < h->n; i++) {
+        h->port[i]->stats.max_joint_step = 0.0f;
+    }
+}
+
+double h_rms(const harness_t *h)
+{
+    return h->err_n ? sqrt(h->err_sum2 / (double)h->err_n) : 0.0;
+}
+
+uint64_t h_change_time(const harness_t *h, unsigned i, node_state_t s, uint64_t t_from)
+{
+    for (unsigned k = 0; k < h->nchange; k++) {
+        const h_change_t *c = &h->change[k];
+        if (c->node == i && c->to == s && c->t_us >= t_from) {
+            return c->t_us;
+        }
+    }
+    return UINT64_MAX;
+}
+
+node_status_t h_status(const harness_t *h, unsigned i)
+{
+    node_status_t s;
+    node_get_status(&h->node[i], &s);
+    return s;
+}
+
+uint32_t h_drops(const harness_t *h, node_rx_drop_t why)
+{
+    uint32_t sum = 0;
+    for (unsigned i = 0; i < h->n; i++) {
+        sum += h_status(h, i).rx_drop[why];
+    }
+    return sum;
+}

@@ -1,0 +1,75 @@
+/* Test harness: N leg nodes and a gait master on one hal/sim bus, stepped in virtual time at
+ * the node tick, with the figures the fault matrix asserts (phase error, joint steps, state
+ * change times, frames seen on the bus). Deterministic for a given seed. */
+#ifndef NODE_HARNESS_H
+#define NODE_HARNESS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "node.h"
+#include "sim_bus.h"
+#include "sim_master.h"
+
+#define H_MAX_NODES   4u
+#define H_MAX_CHANGES 64u
+
+typedef struct h_change {
+    uint64_t t_us;
+    uint8_t node;
+    node_state_t from, to;
+} h_change_t;
+
+typedef struct harness {
+    sim_bus_t bus;
+    sim_master_t master;
+    node_t node[H_MAX_NODES];
+    sim_port_t *port[H_MAX_NODES];
+    unsigned n;
+    uint32_t tick_us;
+    uint64_t now_us;
+    /* phase error of every locked node against the master's exact phase, while measuring */
+    bool measure;
+    double err_sum2;
+    double err_max;
+    uint64_t err_n;
+    /* largest joint step of any node between two ticks (from the sim drives) */
+    float step_max;
+    uint32_t limited_ticks; /* node ticks in which the output limiter acted */
+    h_change_t change[H_MAX_CHANGES];
+    unsigned nchange;
+    node_state_t last[H_MAX_NODES];
+    uint32_t fc_seen[16]; /* frames per function code that completed on the bus */
+    uint32_t emcy_set, emcy_clear;
+    proto_param_resp_t last_resp;
+    uint32_t resp_count;
+} harness_t;
+
+/* Sets up a bus (1 Mbit/s, exact stuffing), a master broadcasting at clock_hz/motion_hz and
+ * n nodes (ids 1..n, legs 0..n-1 of a leg_count robot) at a 1 ms tick. */
+void h_init(harness_t *h, unsigned n, unsigned leg_count, uint32_t clock_hz, uint32_t motion_hz,
+            uint64_t seed);
+
+/* Runs for duration_us of virtual time. */
+void h_run(harness_t *h, uint64_t duration_us);
+
+/* Starts the master (gait, rate), lets the clock lock, sends START to every node and runs
+ * settle_us; returns true when every node ended up operational. */
+bool h_start(harness_t *h, uint8_t gait, double rate, uint64_t settle_us);
+
+/* Resets the phase and step figures and starts measuring. */
+void h_measure(harness_t *h, bool on);
+
+/* RMS phase error (cycles) since h_measure(true). */
+double h_rms(const harness_t *h);
+
+/* Time of the first change of node i into state s at or after t_from; UINT64_MAX if none. */
+uint64_t h_change_time(const harness_t *h, unsigned i, node_state_t s, uint64_t t_from);
+
+/* Status of node i. */
+node_status_t h_status(const harness_t *h, unsigned i);
+
+/* Sum of a drop counter over all nodes. */
+uint32_t h_drops(const harness_t *h, node_rx_drop_t why);
+
+#endif

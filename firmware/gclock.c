@@ -15,7 +15,7 @@ void gclock_config_default(gclock_config_t *cfg)
     cfg->rate_gain = 0.02f;
     cfg->slew_max = 0.1f;
     cfg->jump_min = 0.1f;
-    cfg->latency_s = 100e-6f;
+    cfg->latency_s = 115e-6f;
     cfg->resync_us = 250000u;
 }
 

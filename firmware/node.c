@@ -859,6 +859,9 @@ void node_tick(node_t *n, uint64_t now_us)
     if (n->clk.locked) {
         n->st.flags |= NODE_FLAG_CLOCK_LOCKED;
     }
+    if (n->leg.mode == NODE_LEG_APPROACH && n->leg.neutral_reached) {
+        n->st.flags |= NODE_FLAG_AT_NEUTRAL;
+    }
     n->st.error = (uint16_t)((n->st.error & (NODE_ERR_CAN_PASSIVE | NODE_ERR_CLOCK_LOST)) |
                              n->err_latched | (n->st.state == NODE_ESTOP ? NODE_ERR_ESTOP : 0u) |
                              ((n->leg.ik_status & LEG_IK_INVALID_INPUT) ? NODE_ERR_IK : 0u));

@@ -59,6 +59,7 @@ typedef enum node_ladder {
 #define NODE_FLAG_TRANSITION   0x08u /* a gait or phase transition is in progress */
 #define NODE_FLAG_CLOCK_STALE  0x10u /* dead-reckoning or later on the ladder */
 #define NODE_FLAG_OUTPUTS_ON   0x20u /* joint drives enabled */
+#define NODE_FLAG_AT_NEUTRAL   0x40u /* the foot reached the neutral stance (SAFE, STOP) */
 
 /* Why a received frame was dropped (index into node_status_t.rx_drop). */
 typedef enum node_rx_drop {

@@ -110,7 +110,7 @@ void param_defaults(param_values_t *v, uint8_t node_id, uint8_t leg_index, uint8
     v->rate_gain = 0.02f;
     v->slew_max = 0.1f;
     v->jump_min = 0.1f;
-    v->latency_us = 100.0f;
+    v->latency_us = 115.0f;   /* one 8-byte frame at 1 Mbit/s, typical stuffing */
     v->joint_rate_max = 8.0f; /* rad/s: 8 mrad per 1 ms tick */
     v->neutral_speed = 0.05f;
     /* A 0.2 m + 0.2 m leg on a 0.4 m x 0.2 m body, hips placed by leg order (left side hind

@@ -1,0 +1,147 @@
+/* The gait clock tracker alone: duplicates, reordering, restarts, phase jumps, invalid samples,
+ * bounded slew and dead reckoning. Runs on the target too. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+
+#include "gclock.h"
+#include "legmath.h"
+
+static gclock_t G;
+
+static void setup(void)
+{
+    gclock_config_t c;
+    gclock_config_default(&c);
+    c.latency_s = 0.0f;
+    gclock_init(&G, &c);
+}
+
+static float err_at(float truth, uint64_t t)
+{
+    return fabsf(lm_wrap_half(gclock_phase_at(&G, t) - truth));
+}
+
+static void locks_and_dead_reckons(void **state)
+{
+    (void)state;
+    setup();
+    assert_true(gclock_age_us(&G, 5) == UINT64_MAX);
+    assert_true(gclock_phase_at(&G, 5) == 0.0f);
+    assert_int_equal(gclock_sample(&G, 0.25f, 2.0f, 7, 3, 1, 1000), GCLOCK_FIRST);
+    /* 100 ms later with no sample: 0.25 + 0.2. */
+    assert_true(err_at(0.45f, 101000) < 1e-5f);
+    gclock_advance(&G, 101000);
+    assert_true(err_at(0.45f, 101000) < 1e-5f);
+    assert_true(gclock_age_us(&G, 101000) == 100000u);
+    assert_float_equal(gclock_rate(&G), 2.0f, 1e-6f);
+}
+
+static void duplicates_and_stale_ignored(void **state)
+{
+    (void)state;
+    setup();
+    assert_int_equal(gclock_sample(&G, 0.0f, 1.0f, 10, 1, 1, 0), GCLOCK_FIRST);
+    assert_int_equal(gclock_sample(&G, 0.01f, 1.0f, 11, 1, 1, 10000), GCLOCK_TRACKED);
+    float p0 = gclock_phase_at(&G, 12000);
+    assert_int_equal(gclock_sample(&G, 0.01f, 1.0f, 11, 1, 1, 10500), GCLOCK_DUPLICATE);
+    assert_int_equal(gclock_sample(&G, 0.3f, 1.0f, 9, 1, 1, 11000), GCLOCK_STALE);
+    assert_true(gclock_phase_at(&G, 12000) == p0);
+    assert_int_equal(G.last_seq, 11);
+    assert_true(G.last_rx_us == 10000u);
+    /* Wrap of the 16-bit sequence is not stale. */
+    setup();
+    assert_int_equal(gclock_sample(&G, 0.0f, 1.0f, 65535, 1, 1, 0), GCLOCK_FIRST);
+    assert_int_equal(gclock_sample(&G, 0.01f, 1.0f, 0, 1, 1, 10000), GCLOCK_TRACKED);
+}
+
+static void invalid_samples_ignored(void **state)
+{
+    (void)state;
+    setup();
+    assert_int_equal(gclock_sample(&G, NAN, 1.0f, 1, 1, 1, 0), GCLOCK_INVALID);
+    assert_int_equal(gclock_sample(&G, 0.5f, INFINITY, 1, 1, 1, 0), GCLOCK_INVALID);
+    assert_int_equal(gclock_sample(&G, 1.0f, 1.0f, 1, 1, 1, 0), GCLOCK_INVALID);
+    assert_int_equal(gclock_sample(&G, -0.1f, 1.0f, 1, 1, 1, 0), GCLOCK_INVALID);
+    assert_int_equal(gclock_sample(&G, 0.5f, -1.0f, 1, 1, 1, 0), GCLOCK_INVALID);
+    assert_int_equal(gclock_sample(&G, 0.5f, 25.0f, 1, 1, 1, 0), GCLOCK_INVALID);
+    assert_false(G.locked);
+}
+
+static void jump_and_restart(void **state)
+{
+    (void)state;
+    setup();
+    assert_int_equal(gclock_sample(&G, 0.0f, 1.0f, 1, 1, 1, 0), GCLOCK_FIRST);
+    assert_int_equal(gclock_sample(&G, 0.01f, 1.0f, 2, 1, 1, 10000), GCLOCK_TRACKED);
+    /* A 0.3 cycle jump re-sets the estimate at once. */
+    assert_int_equal(gclock_sample(&G, 0.32f, 1.0f, 3, 1, 1, 20000), GCLOCK_JUMP);
+    assert_true(err_at(0.33f, 30000) < 1e-5f);
+    /* The master restarts its counter: three consecutive old-looking sequence numbers. */
+    assert_int_equal(gclock_sample(&G, 0.34f, 1.0f, 0, 1, 1, 40000), GCLOCK_STALE);
+    assert_int_equal(gclock_sample(&G, 0.35f, 1.0f, 1, 1, 1, 50000), GCLOCK_STALE);
+    assert_int_equal(gclock_sample(&G, 0.36f, 1.0f, 2, 1, 1, 60000), GCLOCK_JUMP);
+    assert_int_equal(gclock_sample(&G, 0.37f, 1.0f, 3, 1, 1, 70000), GCLOCK_TRACKED);
+    /* After the resync silence any sequence number is taken. */
+    assert_int_equal(gclock_sample(&G, 0.9f, 1.0f, 1, 1, 1, 70000 + 300000), GCLOCK_JUMP);
+    assert_true(err_at(0.9f, 370000) < 1e-5f);
+}
+
+static void slew_is_bounded(void **state)
+{
+    (void)state;
+    setup();
+    assert_int_equal(gclock_sample(&G, 0.0f, 1.0f, 1, 1, 1, 0), GCLOCK_FIRST);
+    /* A 0.05 cycle step (below the jump threshold) is slewed in at <= slew_max (0.1 c/s). */
+    assert_int_equal(gclock_sample(&G, 0.06f, 1.0f, 2, 1, 1, 10000), GCLOCK_TRACKED);
+    float prev = gclock_phase_at(&G, 10000);
+    float worst = 0.0f;
+    for (uint64_t t = 11000; t <= 400000; t += 1000) {
+        gclock_advance(&G, t);
+        float p = gclock_phase_at(&G, t);
+        float d = lm_wrap_half(p - prev) - 0.001f; /* minus the nominal 1 ms advance */
+        worst = fabsf(d) > worst ? fabsf(d) : worst;
+        prev = p;
+    }
+    assert_true(worst <= 0.1f * 0.001f + 1e-6f);
+    /* After the slew the estimate has taken gain_ahead (0.7) of the step: 0.015 remain. */
+    float truth = 0.06f + 0.39f;
+    assert_true(fabsf(err_at(truth, 400000) - 0.05f * 0.3f) < 0.001f);
+}
+
+static void tracks_rate_change(void **state)
+{
+    (void)state;
+    setup();
+    double phase = 0.0;
+    uint16_t seq = 0;
+    float worst = 0.0f;
+    unsigned n = 2000u / LEG_TEST_SCALE + 200u;
+    for (unsigned i = 0; i < n; i++) {
+        uint64_t t = (uint64_t)i * 10000u;
+        double rate = i < n / 2u ? 1.0 : 1.5;
+        float p = lm_wrap01((float)(phase - floor(phase))); /* 0.99999999 rounds to 1.0f */
+        (void)gclock_sample(&G, p, (float)rate, seq++, 1, 1, t);
+        if (i > 10u) {
+            float e = err_at(p, t);
+            worst = e > worst ? e : worst;
+        }
+        phase += rate * 0.01;
+    }
+    print_message("worst error across a rate step: %.6f cycle\n", (double)worst);
+    assert_true(worst < 1e-4f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(locks_and_dead_reckons),  cmocka_unit_test(duplicates_and_stale_ignored),
+        cmocka_unit_test(invalid_samples_ignored), cmocka_unit_test(jump_and_restart),
+        cmocka_unit_test(slew_is_bounded),         cmocka_unit_test(tracks_rate_change),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

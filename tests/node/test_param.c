@@ -1,0 +1,172 @@
+/* The parameter table: every write path refused with its status and no change; the store
+ * image round-trips and every corruption of it is caught. Runs on the target too. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "param.h"
+
+static param_values_t V;
+
+static void fresh(void)
+{
+    param_defaults(&V, 3, 1, 4, 1000u);
+}
+
+/* Tries a write that must be refused with `want`, and checks nothing changed. */
+static void refused(uint16_t index, uint8_t type, proto_param_value_t value, uint8_t state,
+                    proto_param_status_t want)
+{
+    param_values_t before = V;
+    proto_param_status_t got = param_write(&V, index, type, value, state);
+    if (got != want) {
+        fail_msg("index 0x%04x: status %d, expected %d", index, (int)got, (int)want);
+    }
+    assert_memory_equal(&before, &V, sizeof V);
+}
+
+static void defaults_are_valid(void **state)
+{
+    (void)state;
+    for (uint8_t n = 1; n <= 8u; n++) {
+        for (uint8_t i = 0; i < n; i++) {
+            param_defaults(&V, 1, i, n, 1000u);
+            assert_true(param_valid(&V));
+        }
+    }
+    /* Every index is unique and found. */
+    for (size_t i = 0; i < param_count(); i++) {
+        const param_desc_t *d = param_at(i);
+        assert_non_null(d);
+        assert_true(param_find(d->index) == d);
+    }
+    assert_null(param_at(param_count()));
+}
+
+static void write_paths_refused(void **state)
+{
+    (void)state;
+    fresh();
+    proto_param_value_t f;
+    proto_param_value_t u;
+    /* NaN and both infinities into a float parameter (thigh, 0x0054). */
+    f.f32 = NAN;
+    refused(0x0054, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_NOT_FINITE);
+    f.f32 = INFINITY;
+    refused(0x0054, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_NOT_FINITE);
+    f.f32 = -INFINITY;
+    refused(0x0054, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_NOT_FINITE);
+    /* Out of range, both ends, float and integer. */
+    f.f32 = 1.5f;
+    refused(0x0054, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    f.f32 = 0.0f;
+    refused(0x0054, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    u.u32 = 10001u;
+    refused(0x0010, PROTO_PTYPE_U32, u, PROTO_STATE_WALKING, PROTO_PST_OUT_OF_RANGE);
+    u.u32 = 50u;
+    refused(0x0004, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    /* A value in its own range that breaks a rule between parameters. */
+    u.u32 = 300u; /* stale after hold (200 ms) */
+    refused(0x0020, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    u.u32 = 4u; /* leg index 4 of 4 legs */
+    refused(0x0002, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    f.f32 = -3.0f; /* joint max below its min */
+    refused(0x0063, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    /* Wrong type: a float into an integer parameter and the other way round. */
+    f.f32 = 100.0f;
+    refused(0x0010, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_WRONG_TYPE);
+    u.u32 = 1u;
+    refused(0x0054, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP, PROTO_PST_WRONG_TYPE);
+    refused(0x0054, PROTO_PTYPE_I32, u, PROTO_STATE_PREOP, PROTO_PST_WRONG_TYPE);
+    /* Unknown index. */
+    refused(0x0099, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP, PROTO_PST_UNKNOWN_INDEX);
+    refused(0xFFFF, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP, PROTO_PST_UNKNOWN_INDEX);
+    /* Read-only, in every state. */
+    u.u32 = 5u;
+    for (uint8_t s = 0; s < PROTO_STATE_COUNT; s++) {
+        refused(0x0000, PROTO_PTYPE_U32, u, s, PROTO_PST_READ_ONLY);
+        refused(0x0001, PROTO_PTYPE_U32, u, s, PROTO_PST_READ_ONLY);
+    }
+    /* Wrong state: geometry only in PREOP; nothing in INIT or ESTOP. */
+    f.f32 = 0.25f;
+    static const uint8_t not_preop[] = {PROTO_STATE_INIT, PROTO_STATE_STANDING, PROTO_STATE_WALKING,
+                                        PROTO_STATE_SAFE, PROTO_STATE_FAULT,    PROTO_STATE_ESTOP};
+    for (size_t i = 0; i < sizeof not_preop; i++) {
+        refused(0x0054, PROTO_PTYPE_F32, f, not_preop[i], PROTO_PST_WRONG_STATE);
+    }
+    u.u32 = 50u;
+    refused(0x0010, PROTO_PTYPE_U32, u, PROTO_STATE_INIT, PROTO_PST_WRONG_STATE);
+    refused(0x0010, PROTO_PTYPE_U32, u, PROTO_STATE_ESTOP, PROTO_PST_WRONG_STATE);
+    /* The same writes with good values are accepted and read back. */
+    assert_int_equal(param_write(&V, 0x0054, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP), PROTO_PST_OK);
+    assert_int_equal(param_write(&V, 0x0010, PROTO_PTYPE_U32, u, PROTO_STATE_WALKING),
+                     PROTO_PST_OK);
+    uint8_t type = 0xFF;
+    proto_param_value_t out;
+    assert_int_equal(param_read(&V, 0x0054, &type, &out), PROTO_PST_OK);
+    assert_int_equal(type, PROTO_PTYPE_F32);
+    assert_float_equal(out.f32, 0.25f, 0.0f);
+    assert_int_equal(param_read(&V, 0x0010, &type, &out), PROTO_PST_OK);
+    assert_int_equal(out.u32, 50u);
+    assert_int_equal(param_read(&V, 0x0099, &type, &out), PROTO_PST_UNKNOWN_INDEX);
+}
+
+static void store_image_round_trip_and_corruption(void **state)
+{
+    (void)state;
+    static uint8_t img[512];
+    fresh();
+    proto_param_value_t f = {.f32 = 0.3f};
+    assert_int_equal(param_write(&V, 0x0055, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP), PROTO_PST_OK);
+    size_t n = param_image_build(&V, img, sizeof img);
+    assert_int_equal(n, param_image_size());
+    assert_int_equal(param_image_build(&V, img, n - 1u), 0);
+    n = param_image_build(&V, img, sizeof img);
+    param_values_t loaded;
+    param_defaults(&loaded, 3, 1, 4, 1000u);
+    assert_int_equal(param_image_load(&loaded, img, n), PARAM_LOAD_OK);
+    assert_memory_equal(&loaded, &V, sizeof V);
+    /* Blank (erased) store: defaults, and not a fault. */
+    static uint8_t blank[512];
+    memset(blank, 0xFF, sizeof blank);
+    param_values_t d;
+    param_defaults(&d, 3, 1, 4, 1000u);
+    param_values_t d0 = d;
+    assert_int_equal(param_image_load(&d, blank, n), PARAM_LOAD_BLANK);
+    assert_memory_equal(&d, &d0, sizeof d);
+    /* Every single-bit flip anywhere in the image is caught and changes nothing. */
+    unsigned step = LEG_TEST_SCALE > 1 ? 7u : 1u;
+    for (size_t bit = 0; bit < n * 8u; bit += step) {
+        img[bit / 8u] ^= (uint8_t)(1u << (bit % 8u));
+        assert_int_equal(param_image_load(&d, img, n), PARAM_LOAD_CORRUPT);
+        assert_memory_equal(&d, &d0, sizeof d);
+        img[bit / 8u] ^= (uint8_t)(1u << (bit % 8u));
+    }
+    /* Truncated image, zeroed image. */
+    assert_int_equal(param_image_load(&d, img, n - 1u), PARAM_LOAD_CORRUPT);
+    static uint8_t zero[512];
+    assert_int_equal(param_image_load(&d, zero, n), PARAM_LOAD_CORRUPT);
+    /* A valid CRC over an out-of-range value (a store written by a buggy tool) is refused. */
+    param_values_t bad = V;
+    bad.thigh = 5.0f;
+    n = param_image_build(&bad, img, sizeof img);
+    assert_int_equal(param_image_load(&d, img, n), PARAM_LOAD_CORRUPT);
+    assert_memory_equal(&d, &d0, sizeof d);
+    /* CRC-32 check value of "123456789". */
+    assert_int_equal(param_crc32((const uint8_t *)"123456789", 9), 0xCBF43926u);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(defaults_are_valid),
+        cmocka_unit_test(write_paths_refused),
+        cmocka_unit_test(store_image_round_trip_and_corruption),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

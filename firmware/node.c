@@ -611,6 +611,26 @@ static uint8_t ladder(node_t *n, traj_cmd_t *cmd)
     return gait;
 }
 
+/* Moves x towards target by at most step. */
+static float ramp_to(float x, float target, float step)
+{
+    bool clamped = false;
+    return x + lm_clamp(target - x, -step, step, &clamped);
+}
+
+/* A MOTION step (or the ladder's stop) becomes a ramp at accel_max, so that the swing's
+ * landing point, which depends on the command, moves continuously. */
+static void ramp_cmd(node_t *n, traj_cmd_t *cmd, float dt)
+{
+    float step = n->p.accel_max * dt;
+    n->ramp.vx = ramp_to(n->ramp.vx, cmd->vx, step);
+    n->ramp.vy = ramp_to(n->ramp.vy, cmd->vy, step);
+    n->ramp.yaw_rate = ramp_to(n->ramp.yaw_rate, cmd->yaw_rate, step);
+    cmd->vx = n->ramp.vx;
+    cmd->vy = n->ramp.vy;
+    cmd->yaw_rate = n->ramp.yaw_rate;
+}
+
 static void motion(node_t *n, float dt)
 {
     traj_cmd_t cmd;
@@ -622,6 +642,12 @@ static void motion(node_t *n, float dt)
     if (operational(n->st.state) && n->leg.mode == NODE_LEG_APPROACH && n->leg.neutral_reached) {
         node_leg_start_gait(&n->leg, &cmd, gclock_phase_at(&n->clk, n->now_us));
     }
+    if (n->leg.mode != NODE_LEG_GAIT) {
+        n->ramp.vx = 0.0f; /* a gait always starts from rest */
+        n->ramp.vy = 0.0f;
+        n->ramp.yaw_rate = 0.0f;
+    }
+    ramp_cmd(n, &cmd, dt);
     node_leg_input_t in;
     in.phase = gclock_phase_at(&n->clk, n->now_us);
     in.rate = n->clock_mode == PROTO_CLOCK_RUN ? gclock_rate(&n->clk) : 0.0f;

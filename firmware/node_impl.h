@@ -60,6 +60,7 @@ struct node {
     gclock_t clk;
     node_leg_t leg;
     proto_motion_t motion;
+    traj_cmd_t ramp; /* MOTION after the acceleration limit: what the trajectory gets */
     bool have_motion;
     uint64_t now_us;
     uint64_t last_tick_us;

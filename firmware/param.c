@@ -45,6 +45,7 @@ static const param_desc_t table[] = {
     PF(0x0035, PARAM_ANY, latency_us, 0.0f, 10000.0f),
     PF(0x0040, PARAM_PREOP, joint_rate_max, 0.1f, 50.0f),
     PF(0x0041, PARAM_PREOP, neutral_speed, 0.001f, 1.0f),
+    PF(0x0042, PARAM_ANY, accel_max, 0.1f, 20.0f),
     PF(0x0050, PARAM_PREOP, hip_x, -2.0f, 2.0f),
     PF(0x0051, PARAM_PREOP, hip_y, -2.0f, 2.0f),
     PF(0x0052, PARAM_PREOP, hip_z, -2.0f, 2.0f),
@@ -113,6 +114,7 @@ void param_defaults(param_values_t *v, uint8_t node_id, uint8_t leg_index, uint8
     v->latency_us = 115.0f;   /* one 8-byte frame at 1 Mbit/s, typical stuffing */
     v->joint_rate_max = 8.0f; /* rad/s: 8 mrad per 1 ms tick */
     v->neutral_speed = 0.05f;
+    v->accel_max = 1.0f;
     /* A 0.2 m + 0.2 m leg on a 0.4 m x 0.2 m body, hips placed by leg order (left side hind
      * to front, then right side); boards override. */
     unsigned half = leg_count >= 2u ? leg_count / 2u : 1u;

@@ -40,6 +40,7 @@ typedef struct param_values {
     float latency_us;        /* 0x0035 us: sample-to-reception delay compensated */
     float joint_rate_max;    /* 0x0040 rad/s: joint speed limit of the output stage */
     float neutral_speed;     /* 0x0041 m/s: foot speed when moving to neutral stance */
+    float accel_max;         /* 0x0042 m/s^2 (rad/s^2 for yaw): command ramp of MOTION */
     float hip_x;             /* 0x0050 m: hip mount in the body frame (x fwd, y left, z up) */
     float hip_y;             /* 0x0051 m */
     float hip_z;             /* 0x0052 m */

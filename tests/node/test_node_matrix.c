@@ -64,6 +64,8 @@ static void common_checks(const harness_t *h, uint64_t t0, double rms, double ma
     assert_true(h_rms(h) <= rms);
     assert_true(h->err_max <= max);
     assert_true(h->step_max <= STEP_MAX);
+    /* Continuous by construction: the output limiter never had to act. */
+    assert_int_equal(h->limited_ticks, 0);
     no_state_changes_since(h, t0);
     for (unsigned i = 0; i < h->n; i++) {
         node_status_t s = h_status(h, i);
@@ -255,6 +257,7 @@ static void master_stops(void **state)
     }
     assert_int_equal(h->emcy_clear - clear0, 4);
     assert_true(h->step_max <= STEP_MAX);
+    assert_int_equal(h->limited_ticks, 0);
     report("master stops", h);
 }
 
@@ -279,6 +282,7 @@ static void master_restarts_new_phase(void **state)
     report("restart at new phase", h);
     assert_true(h_rms(h) <= 0.0001);
     assert_true(h->step_max <= STEP_MAX);
+    assert_int_equal(h->limited_ticks, 0);
     for (unsigned i = 0; i < h->n; i++) {
         assert_int_equal(h_change_time(h, i, NODE_SAFE, t0), UINT64_MAX);
         node_status_t s = h_status(h, i);
@@ -342,6 +346,8 @@ static void foreign_traffic_90(void **state)
     assert_true(h_rms(h) <= 0.0003);
     assert_true(h->err_max <= 0.001);
     assert_true(h->step_max <= STEP_MAX);
+    /* Continuous by construction: the output limiter never had to act. */
+    assert_int_equal(h->limited_ticks, 0);
     no_state_changes_since(h, t0);
     for (unsigned i = 0; i < h->n; i++) {
         node_status_t s = h_status(h, i);

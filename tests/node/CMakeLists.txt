@@ -7,3 +7,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   leg_add_test(test_node_matrix LABELS property SOURCES test_node_matrix.c node_harness.c
                LIBS legfw leghal_sim)
 endif()
+if(NOT CMAKE_CROSSCOMPILING)
+  leg_add_test(bench_node_tracking LABELS bench SOURCES bench_node_tracking.c node_harness.c
+               LIBS legfw leghal_sim)
+endif()

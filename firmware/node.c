@@ -94,8 +94,20 @@ static void current_cmd(const node_t *n, traj_cmd_t *cmd)
 
 /* ---- boot: parameters, tracker, filters ------------------------------------------------- */
 
+/* Brings a telemetry deadline forward when its period was shortened. */
+static void reschedule(uint64_t now, uint64_t *next, uint32_t period_ms)
+{
+    uint64_t p = (uint64_t)period_ms * 1000u;
+    if (*next > now + p) {
+        *next = now + p;
+    }
+}
+
 static void apply_params(node_t *n)
 {
+    reschedule(n->now_us, &n->next_hb_us, n->p.heartbeat_ms);
+    reschedule(n->now_us, &n->next_ls_us, n->p.leg_state_ms);
+    reschedule(n->now_us, &n->next_foot_us, n->p.foot_ms);
     gclock_config_t c;
     c.gain_ahead = n->p.gain_ahead;
     c.gain_behind = n->p.gain_behind;

@@ -1,13 +1,22 @@
-# Node tests: the HAL sim bus, the clock tracker, the parameter service and the node's fault
-# matrix, all in virtual time on hal/sim (deterministic: fixed seeds).
+# Node tests: the HAL sim bus, the clock tracker, the parameter service, the node's state
+# machine and its fault matrix, all in virtual time on hal/sim (deterministic: fixed seeds).
+# TARGET tests also run on the Cortex-M4F under qemu; the ones on hal/sim only where the cross
+# build provides it (hal/mps2 builds hal/sim for the target).
 leg_add_test(test_gclock TARGET LABELS unit SOURCES test_gclock.c LIBS legfw)
 leg_add_test(test_param TARGET LABELS unit SOURCES test_param.c LIBS legfw)
-if(NOT CMAKE_CROSSCOMPILING)
-  leg_add_test(test_sim_bus LABELS unit SOURCES test_sim_bus.c LIBS leghal_sim)
-  leg_add_test(test_node_matrix LABELS property SOURCES test_node_matrix.c node_harness.c
-               LIBS legfw leghal_sim)
+if(NOT CMAKE_CROSSCOMPILING OR TARGET leghal_sim)
+  leg_add_test(test_node_states TARGET LABELS unit SOURCES test_node_states.c node_harness.c
+               LIBS legfw leghal_sim TIMEOUT 600)
+  leg_add_test(test_node_matrix TARGET LABELS property SOURCES test_node_matrix.c node_harness.c
+               LIBS legfw leghal_sim TIMEOUT 1200)
 endif()
 if(NOT CMAKE_CROSSCOMPILING)
+  leg_add_test(test_sim_bus LABELS unit SOURCES test_sim_bus.c LIBS leghal_sim)
   leg_add_test(bench_node_tracking LABELS bench SOURCES bench_node_tracking.c node_harness.c
                LIBS legfw leghal_sim)
+  # The cost of one node: static RAM measured from the built objects (firmware/README.md).
+  add_test(NAME node_ram_cost
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/node-ram-cost $<TARGET_FILE:legfw>
+                   $<TARGET_FILE:test_node_states>)
+  set_tests_properties(node_ram_cost PROPERTIES LABELS unit)
 endif()

@@ -46,8 +46,8 @@ static void no_state_changes_since(const harness_t *h, uint64_t t0)
 {
     for (unsigned k = 0; k < h->nchange; k++) {
         if (h->change[k].t_us >= t0) {
-            fail_msg("node %u changed %d -> %d at %llu us", h->change[k].node, h->change[k].from,
-                     h->change[k].to, (unsigned long long)h->change[k].t_us);
+            fail_msg("node %u changed %d -> %d at %llu us", (unsigned)h->change[k].node,
+                     h->change[k].from, h->change[k].to, (unsigned long long)h->change[k].t_us);
         }
     }
 }
@@ -55,7 +55,7 @@ static void no_state_changes_since(const harness_t *h, uint64_t t0)
 static void report(const char *row, const harness_t *h)
 {
     print_message("%-22s rms %.6f max %.6f cycle, step max %.5f rad, limited ticks %u\n", row,
-                  h_rms(h), h->err_max, (double)h->step_max, h->limited_ticks);
+                  h_rms(h), h->err_max, (double)h->step_max, (unsigned)h->limited_ticks);
 }
 
 static void common_checks(const harness_t *h, uint64_t t0, double rms, double max)
@@ -164,11 +164,11 @@ static void rate_row(uint32_t hz, double rms, double max)
     uint64_t t0 = h->now_us;
     h_run(h, RUN_US);
     char row[32];
-    (void)snprintf(row, sizeof row, "broadcast %u Hz", hz);
+    (void)snprintf(row, sizeof row, "broadcast %u Hz", (unsigned)hz);
     report(row, h);
     common_checks(h, t0, rms, max);
     uint32_t frames = h_status(h, 0).clock_frames;
-    print_message("  clock frames used by node 1: %u\n", frames);
+    print_message("  clock frames used by node 1: %u\n", (unsigned)frames);
 }
 
 static void broadcast_50hz(void **state)
@@ -310,7 +310,8 @@ static void gait_change_every_cycle(void **state)
     report("gait change per cycle", h);
     common_checks(h, t0, 0.0001, 0.0002);
     node_status_t s = h_status(h, 0);
-    print_message("  transitions started: %u for %u gait changes\n", s.transitions - tr0, changes);
+    print_message("  transitions started: %u for %u gait changes\n",
+                  (unsigned)(s.transitions - tr0), changes);
     assert_true(s.transitions - tr0 >= 2u);
 }
 
@@ -335,11 +336,12 @@ static void foreign_traffic_90(void **state)
     h_run(h, RUN_US);
     double load = (double)(h->bus.busy_ns - busy0) / (double)(h->bus.now_ns - ns0);
     report("90 % foreign load", h);
-    print_message("  bus load %.3f, foreign frames %u\n", load, h->bus.foreign_sent);
+    print_message("  bus load %.3f, foreign frames %u\n", load, (unsigned)h->bus.foreign_sent);
     assert_true(load >= 0.9);
     node_status_t s1 = h_status(h, 0);
-    print_message("  node 1 foreign %u unknown %u accepted %u\n", s1.rx_drop[NODE_DROP_FOREIGN],
-                  s1.rx_drop[NODE_DROP_UNKNOWN_ID], s1.rx_accepted);
+    print_message("  node 1 foreign %u unknown %u accepted %u\n",
+                  (unsigned)s1.rx_drop[NODE_DROP_FOREIGN],
+                  (unsigned)s1.rx_drop[NODE_DROP_UNKNOWN_ID], (unsigned)s1.rx_accepted);
     assert_true(s1.rx_drop[NODE_DROP_FOREIGN] > 1000u);
     assert_true(h->port[1]->stats.rx_filtered > 1000u);
     /* Arbitration delays behind foreign frames act as jitter of up to a few frame times. */
@@ -481,7 +483,7 @@ static void malformed_frames(void **state)
     h_run(h, 500000);
     for (unsigned k = 0; k < NODE_DROP_KINDS; k++) {
         uint32_t got = h_drops(h, (node_rx_drop_t)k) - before[k];
-        print_message("  drop kind %u: %u (expected %u)\n", k, got, expect[k]);
+        print_message("  drop kind %u: %u (expected %u)\n", k, (unsigned)got, (unsigned)expect[k]);
         if (k == NODE_DROP_FOREIGN) {
             assert_true(got >= expect[k]); /* plus the other legs' telemetry */
         } else if (k != NODE_DROP_DUPLICATE && k != NODE_DROP_STALE) {

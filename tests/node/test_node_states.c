@@ -1,0 +1,332 @@
+/* The node's state machine, commands, EMCY, telemetry rates, parameter service over CAN and
+ * the parameter store, on hal/sim with one leg and a gait master. Runs on the target too. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "node_harness.h"
+
+#define TICK 1000u
+
+static harness_t H;
+/* Referenced by tests/node/node-ram-cost: nm reports its size, i.e. sizeof(node_t). */
+node_t node_ram_probe;
+
+static harness_t *one_leg(void)
+{
+    h_init(&H, 1, 4, 100, 50, 77);
+    h_run(&H, 2000);
+    return &H;
+}
+
+static node_status_t st(void)
+{
+    return h_status(&H, 0);
+}
+
+/* Sends a PARAM_REQ and returns the response's status (0xFF when none came). */
+static uint8_t param(uint8_t op, uint8_t type, uint16_t index, proto_param_value_t v,
+                     proto_param_value_t *out)
+{
+    static uint8_t seq;
+    proto_param_req_t rq = {op, type, ++seq, index, v};
+    uint32_t n0 = H.resp_count;
+    assert_int_equal(sim_master_param(&H.master, 1, &rq), HAL_OK);
+    h_run(&H, 3000);
+    if (H.resp_count == n0 || H.last_resp.seq != seq) {
+        return 0xFF;
+    }
+    if (out != NULL) {
+        *out = H.last_resp.value;
+    }
+    return H.last_resp.status;
+}
+
+static proto_param_value_t U(uint32_t x)
+{
+    proto_param_value_t v = {.u32 = x};
+    return v;
+}
+
+static proto_param_value_t F(float x)
+{
+    proto_param_value_t v = {.f32 = x};
+    return v;
+}
+
+static void boot_and_start(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    node_status_t s = st();
+    assert_int_equal(s.state, NODE_PREOP);
+    assert_int_equal(h->change[0].to, NODE_PREOP);
+    assert_true(h->change[0].t_us == TICK); /* the first tick */
+    assert_int_equal(h->emcy_set, 0);       /* blank store: defaults, no fault */
+    assert_false(h->port[0]->stats.joints_enabled);
+    assert_int_equal(node_tick_period_us(&h->node[0]), 1000);
+    /* START without a gait clock is refused. */
+    assert_int_equal(sim_master_cmd(&h->master, 0, PROTO_CMD_START), HAL_OK);
+    h_run(h, 5000);
+    assert_int_equal(st().state, NODE_PREOP);
+    assert_int_equal(st().rx_drop[NODE_DROP_WRONG_STATE], 1);
+    /* With the clock: STANDING in the tick after the frame, outputs on, then WALKING. */
+    assert_true(h_start(h, PROTO_GAIT_TROT, 2.0, 3500000));
+    assert_true(h->port[0]->stats.joints_enabled);
+    assert_int_equal(st().state, NODE_WALKING);
+    assert_true(h->step_max <= 0.008f + 1e-6f);
+}
+
+static void estop_from_walking_and_reset(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    assert_true(h_start(h, PROTO_GAIT_TROT, 2.0, 3500000));
+    uint64_t t_sent = h->now_us;
+    assert_int_equal(sim_master_estop(&h->master, PROTO_ESTOP_OPERATOR), HAL_OK);
+    h_run(h, 5000);
+    uint64_t t = h_change_time(h, 0, NODE_ESTOP, t_sent);
+    /* The 1-byte ESTOP takes about 65 us on the wire; the node acts in the next tick. */
+    assert_true(t != UINT64_MAX && t <= t_sent + TICK);
+    assert_false(h->port[0]->stats.joints_enabled);
+    assert_true((st().error & NODE_ERR_ESTOP) != 0u);
+    assert_int_equal(h->emcy_set, 1);
+    /* Outputs stay off: START and CLEAR_FAULT are refused until RESET. */
+    uint32_t writes = h->port[0]->stats.joint_writes;
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_START), HAL_OK);
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_CLEAR_FAULT), HAL_OK);
+    h_run(h, 100000);
+    assert_int_equal(st().state, NODE_ESTOP);
+    assert_int_equal(h->port[0]->stats.joint_writes, writes);
+    assert_false(h->port[0]->stats.joints_enabled);
+    assert_int_equal(st().rx_drop[NODE_DROP_WRONG_STATE], 2);
+    /* RESET: INIT, PREOP at the next tick, EMCY ESTOP cleared, outputs still off. */
+    uint64_t t_reset = h->now_us;
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_RESET), HAL_OK);
+    h_run(h, 5000);
+    uint64_t t_init = h_change_time(h, 0, NODE_INIT, t_reset);
+    uint64_t t_pre = h_change_time(h, 0, NODE_PREOP, t_reset);
+    assert_true(t_init <= t_reset + TICK);
+    assert_true(t_pre <= t_init + TICK);
+    assert_int_equal(h->emcy_clear, 1);
+    assert_false(h->port[0]->stats.joints_enabled);
+    /* And START works again, without a jump (seeded from the drives). */
+    h_measure(h, false);
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_START), HAL_OK);
+    h_run(h, 4000000);
+    assert_int_equal(st().state, NODE_WALKING);
+    assert_true(h->step_max <= 0.008f + 1e-6f);
+}
+
+static void stop_goes_to_preop_at_neutral(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    assert_true(h_start(h, PROTO_GAIT_TROT, 2.0, 3500000));
+    assert_int_equal(sim_master_cmd(&h->master, 0, PROTO_CMD_STOP), HAL_OK);
+    h_run(h, 5000);
+    assert_int_equal(st().state, NODE_PREOP);
+    h_run(h, 3000000);
+    assert_true((st().flags & NODE_FLAG_AT_NEUTRAL) != 0u);
+    assert_true(h->port[0]->stats.joints_enabled); /* holding the stance */
+    assert_true(h->step_max <= 0.008f + 1e-6f);
+}
+
+static void joint_fault_latches_until_cleared(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    assert_true(h_start(h, PROTO_GAIT_TROT, 2.0, 3500000));
+    uint64_t t_fault = h->now_us;
+    h->port[0]->joint_fault = true;
+    h_run(h, 3000);
+    assert_true(h_change_time(h, 0, NODE_FAULT, t_fault) <= t_fault + TICK);
+    assert_true((st().error & NODE_ERR_JOINT) != 0u);
+    assert_int_equal(h->emcy_set, 1);
+    /* Joints held: no movement while in FAULT. */
+    float q[3];
+    memcpy(q, h->port[0]->stats.joint_pos, sizeof q);
+    h_run(h, 200000);
+    assert_memory_equal(q, h->port[0]->stats.joint_pos, sizeof q);
+    /* Still faulty: CLEAR_FAULT clears, the next tick latches again. */
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_CLEAR_FAULT), HAL_OK);
+    h_run(h, 5000);
+    assert_int_equal(st().state, NODE_FAULT);
+    /* Fixed drive: CLEAR_FAULT gives PREOP and an EMCY clear. */
+    h->port[0]->joint_fault = false;
+    uint32_t clear0 = h->emcy_clear;
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_CLEAR_FAULT), HAL_OK);
+    h_run(h, 5000);
+    assert_int_equal(st().state, NODE_PREOP);
+    assert_true((st().error & NODE_ERR_JOINT) == 0u);
+    assert_true(h->emcy_clear > clear0);
+}
+
+static void param_service_over_can(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    proto_param_value_t v;
+    /* Read, write, read back. */
+    assert_int_equal(param(PROTO_PARAM_READ, 0, 0x0010, U(0), &v), PROTO_PST_OK);
+    assert_int_equal(v.u32, 100u);
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0010, U(50), &v), PROTO_PST_OK);
+    assert_int_equal(v.u32, 50u);
+    /* Every refusal: status in the answer, value 0, nothing changed. */
+    struct {
+        uint8_t type;
+        uint16_t index;
+        proto_param_value_t v;
+        uint8_t want;
+    } bad[] = {
+        {PROTO_PTYPE_F32, 0x0054, F(NAN), PROTO_PST_NOT_FINITE},
+        {PROTO_PTYPE_F32, 0x0054, F(INFINITY), PROTO_PST_NOT_FINITE},
+        {PROTO_PTYPE_F32, 0x0054, F(3.0f), PROTO_PST_OUT_OF_RANGE},
+        {PROTO_PTYPE_U32, 0x0054, U(1), PROTO_PST_WRONG_TYPE},
+        {PROTO_PTYPE_U32, 0x0777, U(1), PROTO_PST_UNKNOWN_INDEX},
+        {PROTO_PTYPE_U32, 0x0000, U(9), PROTO_PST_READ_ONLY},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        proto_param_value_t before;
+        (void)param(PROTO_PARAM_READ, 0, bad[i].index, U(0), &before);
+        v = U(0xDEAD);
+        assert_int_equal(param(PROTO_PARAM_WRITE, bad[i].type, bad[i].index, bad[i].v, &v),
+                         bad[i].want);
+        assert_int_equal(v.u32, 0u);
+        proto_param_value_t after = U(1);
+        (void)param(PROTO_PARAM_READ, 0, bad[i].index, U(0), &after);
+        assert_int_equal(after.u32, before.u32);
+    }
+    /* Wrong state: geometry while walking, SAVE while walking. */
+    assert_true(h_start(h, PROTO_GAIT_TROT, 2.0, 3500000));
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_F32, 0x0054, F(0.25f), &v),
+                     PROTO_PST_WRONG_STATE);
+    assert_int_equal(param(PROTO_PARAM_READ, 0, 0x0054, U(0), &v), PROTO_PST_OK);
+    assert_float_equal(v.f32, 0.2f, 0.0f);
+    assert_int_equal(param(PROTO_PARAM_SAVE, 0, 0, U(0), NULL), PROTO_PST_WRONG_STATE);
+    assert_int_equal(param(PROTO_PARAM_DEFAULTS, 0, 0, U(0), NULL), PROTO_PST_WRONG_STATE);
+    assert_int_equal(st().state, NODE_WALKING);
+}
+
+static void telemetry_rates(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    uint32_t hb0 = h->fc_seen[PROTO_FC_HEARTBEAT], ls0 = h->fc_seen[PROTO_FC_LEG_STATE],
+             ft0 = h->fc_seen[PROTO_FC_FOOT];
+    h_run(h, 1000000);
+    assert_int_equal(h->fc_seen[PROTO_FC_HEARTBEAT] - hb0, 10);
+    assert_int_equal(h->fc_seen[PROTO_FC_LEG_STATE] - ls0, 50);
+    assert_int_equal(h->fc_seen[PROTO_FC_FOOT] - ft0, 20);
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0010, U(25), NULL), PROTO_PST_OK);
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0012, U(0), NULL), PROTO_PST_OK);
+    hb0 = h->fc_seen[PROTO_FC_HEARTBEAT];
+    ft0 = h->fc_seen[PROTO_FC_FOOT];
+    h_run(h, 1000000);
+    uint32_t hb = h->fc_seen[PROTO_FC_HEARTBEAT] - hb0;
+    assert_true(hb >= 39u && hb <= 41u);
+    assert_int_equal(h->fc_seen[PROTO_FC_FOOT] - ft0, 0);
+}
+
+static void store_save_corrupt_and_io_error(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    proto_param_value_t v;
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_F32, 0x0054, F(0.22f), NULL),
+                     PROTO_PST_OK);
+    assert_int_equal(param(PROTO_PARAM_SAVE, 0, 0, U(0), NULL), PROTO_PST_OK);
+    /* It survives a reset. */
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_RESET), HAL_OK);
+    h_run(h, 5000);
+    assert_int_equal(st().state, NODE_PREOP);
+    assert_int_equal(param(PROTO_PARAM_READ, 0, 0x0054, U(0), &v), PROTO_PST_OK);
+    assert_float_equal(v.f32, 0.22f, 0.0f);
+    assert_int_equal(h->emcy_set, 0);
+    /* One flipped bit in the store: at the next boot defaults, FAULT, EMCY STORE_CORRUPT. */
+    h->port[0]->store[20] ^= 0x10u;
+    uint64_t t_reset = h->now_us;
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_RESET), HAL_OK);
+    h_run(h, 5000);
+    assert_true(h_change_time(h, 0, NODE_FAULT, t_reset) <= t_reset + 3u * TICK);
+    assert_true((st().error & NODE_ERR_STORE_CORRUPT) != 0u);
+    assert_int_equal(h->emcy_set, 1);
+    assert_int_equal(param(PROTO_PARAM_READ, 0, 0x0054, U(0), &v), PROTO_PST_OK);
+    assert_float_equal(v.f32, 0.2f, 0.0f); /* the default */
+    /* CLEAR_FAULT acknowledges it: PREOP on defaults, EMCY cleared. */
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_CLEAR_FAULT), HAL_OK);
+    h_run(h, 5000);
+    assert_int_equal(st().state, NODE_PREOP);
+    assert_int_equal(h->emcy_clear, 1);
+    /* A store that fails: SAVE answers STORE_ERROR and sets the error bit. */
+    h->port[0]->store_fail = true;
+    assert_int_equal(param(PROTO_PARAM_SAVE, 0, 0, U(0), NULL), PROTO_PST_STORE_ERROR);
+    h_run(h, 2000);
+    assert_true((st().error & NODE_ERR_STORE_IO) != 0u);
+}
+
+static void bus_off_and_rx_overflow(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    hal_t hal = sim_port_hal(h->port[0]);
+    hal.ops->can_set_state_callback(hal.ctx, NULL, NULL);
+    sim_port_set_can_state(h->port[0], HAL_CAN_BUS_OFF);
+    h_run(h, 2000);
+    assert_true(h->port[0]->recover_requests >= 1u);
+    assert_true((st().error & NODE_ERR_CAN_BUS_OFF) != 0u);
+    h_run(h, 5000);
+    assert_true(h->emcy_set >= 1u); /* sent once the controller was back */
+    /* More frames than the ring holds between two ticks: counted, latched. */
+    proto_frame_t f;
+    proto_node_cmd_t c = {PROTO_CMD_START};
+    assert_int_equal(proto_pack_node_cmd(1, &c, &f), PROTO_OK);
+    f.data[0] = 9; /* an unknown command: dropped as out of range, nothing else happens */
+    for (unsigned i = 0; i < HAL_RX_RING_CAPACITY + 5u; i++) {
+        (void)node_on_frame(&h->node[0], &f, h->now_us);
+    }
+    h_run(h, 2000);
+    assert_int_equal(st().rx_overflow, 5);
+    assert_int_equal(st().rx_drop[NODE_DROP_RANGE], HAL_RX_RING_CAPACITY);
+    assert_true((st().error & NODE_ERR_RX_OVERFLOW) != 0u);
+}
+
+static void init_refuses_bad_config(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    hal_t hal = sim_port_hal(h->port[0]);
+    node_config_t c;
+    node_config_default(&c, 0, 0, 4);
+    assert_int_equal(node_init(&node_ram_probe, &hal, &c, 0), HAL_EINVAL);
+    node_config_default(&c, 1, 4, 4);
+    assert_int_equal(node_init(&node_ram_probe, &hal, &c, 0), HAL_EINVAL);
+    node_config_default(&c, 1, 0, 4);
+    c.tick_us = 50;
+    assert_int_equal(node_init(&node_ram_probe, &hal, &c, 0), HAL_EINVAL);
+    node_tick(&node_ram_probe, 1000); /* a no-op on an unusable node */
+    c.tick_us = 500;                  /* a 2 kHz tick is fine */
+    assert_int_equal(node_init(&node_ram_probe, &hal, &c, 0), HAL_OK);
+    assert_int_equal(node_tick_period_us(&node_ram_probe), 500);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(boot_and_start),
+        cmocka_unit_test(estop_from_walking_and_reset),
+        cmocka_unit_test(stop_goes_to_preop_at_neutral),
+        cmocka_unit_test(joint_fault_latches_until_cleared),
+        cmocka_unit_test(param_service_over_can),
+        cmocka_unit_test(telemetry_rates),
+        cmocka_unit_test(store_save_corrupt_and_io_error),
+        cmocka_unit_test(bus_off_and_rx_overflow),
+        cmocka_unit_test(init_refuses_bad_config),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

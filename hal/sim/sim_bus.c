@@ -62,7 +62,10 @@ static void bs_field(bitstream_t *bs, uint32_t value, int width)
 uint32_t sim_frame_bits_exact(const proto_frame_t *f)
 {
     bitstream_t bs = {0, 0, -1, 0};
-    unsigned len = f->len > 8u ? 8u : f->len;
+    unsigned len = f->len;
+    if (len > PROTO_FRAME_MAX_LEN) {
+        len = PROTO_FRAME_MAX_LEN;
+    }
     bool rtr = (f->flags & PROTO_FRAME_RTR) != 0;
     bs_put(&bs, 0, true); /* SOF */
     if (f->flags & PROTO_FRAME_EXT) {

@@ -43,7 +43,7 @@ static void frame_bits_exact_within_worst(void **state)
     for (int i = 0; i < 20000; i++) {
         proto_frame_t f = frame((uint32_t)(sim_bus_random(bus) * 2048.0), 0, 0);
         f.len = (uint8_t)(sim_bus_random(bus) * 9.0);
-        for (unsigned b = 0; b < f.len; b++) {
+        for (unsigned b = 0; b < f.len && b < PROTO_FRAME_MAX_LEN; b++) {
             f.data[b] = (uint8_t)(sim_bus_random(bus) * 256.0);
         }
         if (i & 1) {

@@ -53,6 +53,18 @@ void h_init(harness_t *h, unsigned n, unsigned leg_count, uint32_t clock_hz, uin
     }
 }
 
+void h_set_tick(harness_t *h, uint32_t tick_us)
+{
+    h->tick_us = tick_us;
+    for (unsigned i = 0; i < h->n; i++) {
+        hal_t hal = sim_port_hal(h->port[i]);
+        node_config_t cfg;
+        node_config_default(&cfg, (uint8_t)(i + 1u), (uint8_t)i, h->node[i].cfg.leg_count);
+        cfg.tick_us = tick_us;
+        (void)node_init(&h->node[i], &hal, &cfg, h->now_us);
+    }
+}
+
 static void record(harness_t *h)
 {
     for (unsigned i = 0; i < h->n; i++) {

@@ -50,6 +50,9 @@ typedef struct harness {
 void h_init(harness_t *h, unsigned n, unsigned leg_count, uint32_t clock_hz, uint32_t motion_hz,
             uint64_t seed);
 
+/* Re-initialises every node with a tick of tick_us (call right after h_init). */
+void h_set_tick(harness_t *h, uint32_t tick_us);
+
 /* Runs for duration_us of virtual time. */
 void h_run(harness_t *h, uint64_t duration_us);
 

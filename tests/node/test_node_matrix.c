@@ -189,6 +189,40 @@ static void broadcast_200hz(void **state)
     rate_row(200, 0.0001, 0.0002);
 }
 
+/* The tick is independent of the broadcast rate: 100 Hz broadcasts tracked by nodes ticking
+ * at 250 Hz and at 2 kHz, with the output bound scaled to the tick (8 rad/s x tick). */
+static void tick_row(uint32_t tick_us)
+{
+    harness_t *h = &H;
+    h_init(h, 4, 4, 100, 50, 20 + tick_us);
+    h_set_tick(h, tick_us);
+    h->master.motion.vx = 0.2f;
+    assert_true(h_start(h, PROTO_GAIT_TROT, RATE, 3500000));
+    h_measure(h, true);
+    h_run(h, RUN_US);
+    print_message("tick %4u us            rms %.6f max %.6f cycle, step max %.5f rad, limited "
+                  "ticks %u\n",
+                  (unsigned)tick_us, h_rms(h), h->err_max, (double)h->step_max,
+                  (unsigned)h->limited_ticks);
+    assert_int_equal(node_tick_period_us(&h->node[0]), tick_us);
+    assert_true(h_rms(h) <= 0.0001);
+    assert_true(h->step_max <= 8.0f * (float)tick_us * 1e-6f + 1e-6f);
+    assert_int_equal(h->limited_ticks, 0);
+    assert_int_equal(h_status(h, 0).state, NODE_WALKING);
+}
+
+static void tick_250hz(void **state)
+{
+    (void)state;
+    tick_row(4000);
+}
+
+static void tick_2khz(void **state)
+{
+    (void)state;
+    tick_row(500);
+}
+
 /* The ladder: dead reckoning from the last frame, hold at +200 ms, SAFE at +1000 ms (within a
  * tick), EMCY CLOCK_LOST set; recovery when the clock returns: 3 good samples with the foot at
  * neutral give STANDING, then WALKING, and EMCY CLOCK_LOST cleared. */
@@ -513,6 +547,8 @@ int main(void)
         cmocka_unit_test(broadcast_50hz),
         cmocka_unit_test(broadcast_100hz),
         cmocka_unit_test(broadcast_200hz),
+        cmocka_unit_test(tick_250hz),
+        cmocka_unit_test(tick_2khz),
         cmocka_unit_test(master_stops),
         cmocka_unit_test(master_restarts_new_phase),
         cmocka_unit_test(gait_change_every_cycle),

@@ -247,8 +247,25 @@ static void master_stops(void **state)
     h_run(h, 150000);
     s = h_status(h, 0);
     assert_int_equal(s.ladder, NODE_LADDER_HOLD);
+    /* Hold: swings finish (a trot swing lasts 0.325 s), then every foot is in support and
+     * stays where it is. */
+    h_run(h, 450000);
+    float foot[H_MAX_NODES][3];
+    for (unsigned i = 0; i < h->n; i++) {
+        s = h_status(h, i);
+        assert_int_equal(s.stage, PROTO_STAGE_SUPPORT);
+        assert_int_equal(s.ladder, NODE_LADDER_HOLD);
+        memcpy(foot[i], s.foot, sizeof foot[i]);
+    }
+    h_run(h, 100000);
+    for (unsigned i = 0; i < h->n; i++) {
+        s = h_status(h, i);
+        for (unsigned k = 0; k < 3u; k++) {
+            assert_float_equal(s.foot[k], foot[i][k], 1e-5f);
+        }
+    }
     uint32_t emcy0 = h->emcy_set;
-    h_run(h, 1500000);
+    h_run(h, 900000);
     for (unsigned i = 0; i < h->n; i++) {
         uint64_t t_safe = h_change_time(h, i, NODE_SAFE, t_stop);
         uint64_t expect = h_status(h, i).last_clock_us + SAFE_US;
@@ -343,7 +360,11 @@ static void gait_change_every_cycle(void **state)
     }
     report("gait change per cycle", h);
     common_checks(h, t0, 0.0001, 0.0002);
+    /* After the last change the leg follows that gait within the planner's bound. */
+    h_run(h, 4000000);
     node_status_t s = h_status(h, 0);
+    assert_int_equal(s.gait, h->master.gait);
+    assert_true((s.flags & NODE_FLAG_TRANSITION) == 0u);
     print_message("  transitions started: %u for %u gait changes\n",
                   (unsigned)(s.transitions - tr0), changes);
     assert_true(s.transitions - tr0 >= 2u);

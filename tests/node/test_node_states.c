@@ -123,6 +123,22 @@ static void estop_from_walking_and_reset(void **state)
     assert_true(h->step_max <= 0.008f + 1e-6f);
 }
 
+/* Another leg stopping itself (ESTOP with its own id) stops this one too. */
+static void estop_from_another_leg(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    assert_true(h_start(h, PROTO_GAIT_TROT, 2.0, 3500000));
+    proto_estop_t e = {PROTO_ESTOP_NODE};
+    proto_frame_t f;
+    assert_int_equal(proto_pack_estop(5, &e, &f), PROTO_OK);
+    uint64_t t_sent = h->now_us;
+    assert_int_equal(sim_master_raw(&h->master, &f), HAL_OK);
+    h_run(h, 3000);
+    assert_true(h_change_time(h, 0, NODE_ESTOP, t_sent) <= t_sent + TICK);
+    assert_false(h->port[0]->stats.joints_enabled);
+}
+
 static void stop_goes_to_preop_at_neutral(void **state)
 {
     (void)state;
@@ -320,6 +336,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(boot_and_start),
         cmocka_unit_test(estop_from_walking_and_reset),
+        cmocka_unit_test(estop_from_another_leg),
         cmocka_unit_test(stop_goes_to_preop_at_neutral),
         cmocka_unit_test(joint_fault_latches_until_cleared),
         cmocka_unit_test(param_service_over_can),

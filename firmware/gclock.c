@@ -12,7 +12,7 @@ void gclock_config_default(gclock_config_t *cfg)
 {
     cfg->gain_ahead = 0.7f;
     cfg->gain_behind = 0.005f;
-    cfg->rate_gain = 0.02f;
+    cfg->rate_gain = 0.1f;
     cfg->slew_max = 0.1f;
     cfg->jump_min = 0.1f;
     cfg->latency_s = 115e-6f;

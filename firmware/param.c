@@ -108,7 +108,7 @@ void param_defaults(param_values_t *v, uint8_t node_id, uint8_t leg_index, uint8
     v->clock_recover = 3u;
     v->gain_ahead = 0.7f;
     v->gain_behind = 0.005f;
-    v->rate_gain = 0.02f;
+    v->rate_gain = 0.1f;
     v->slew_max = 0.1f;
     v->jump_min = 0.1f;
     v->latency_us = 115.0f;   /* one 8-byte frame at 1 Mbit/s, typical stuffing */

@@ -103,14 +103,16 @@ static void slew_is_bounded(void **state)
     for (uint64_t t = 11000; t <= 400000; t += 1000) {
         gclock_advance(&G, t);
         float p = gclock_phase_at(&G, t);
-        float d = lm_wrap_half(p - prev) - 0.001f; /* minus the nominal 1 ms advance */
+        float d = lm_wrap_half(p - prev) - gclock_rate(&G) * 0.001f; /* beyond the rate */
         worst = fabsf(d) > worst ? fabsf(d) : worst;
         prev = p;
     }
     assert_true(worst <= 0.1f * 0.001f + 1e-6f);
-    /* After the slew the estimate has taken gain_ahead (0.7) of the step: 0.015 remain. */
+    /* After the slew the estimate has taken gain_ahead (0.7) of the step; of the 0.015 left
+     * the rate trim (rate_gain x 0.035 = 0.0035 cycle/s) has made up about 0.0014. */
     float truth = 0.06f + 0.39f;
-    assert_true(fabsf(err_at(truth, 400000) - 0.05f * 0.3f) < 0.001f);
+    float left = err_at(truth, 400000);
+    assert_true(left > 0.012f && left < 0.0145f);
 }
 
 static void tracks_rate_change(void **state)
@@ -136,12 +138,46 @@ static void tracks_rate_change(void **state)
     assert_true(worst < 1e-4f);
 }
 
+/* The node's crystal runs 200 ppm fast or slow against the master's (typical parts are within
+ * +-50 ppm): the rate trim learns the difference, the error stays far below 0.001 cycle. */
+static void tracks_clock_drift(void **state)
+{
+    (void)state;
+    static const double ppm[] = {200.0, -200.0};
+    for (unsigned k = 0; k < 2u; k++) {
+        setup();
+        uint16_t seq = 0;
+        float worst = 0.0f;
+        unsigned n = 6000u / LEG_TEST_SCALE + 3000u;
+        for (unsigned i = 0; i < n; i++) {
+            double t_master = (double)i * 0.01;
+            double phase = 2.0 * t_master;
+            float p = lm_wrap01((float)(phase - floor(phase)));
+            uint64_t t_node = (uint64_t)(t_master * (1.0 + ppm[k] * 1e-6) * 1e6);
+            (void)gclock_sample(&G, p, 2.0f, seq++, 1, 1, t_node);
+            if (i + 1000u > n) { /* the last 10 s, half-way between two samples */
+                uint64_t t_mid = t_node + (uint64_t)(5000.0 * (1.0 + ppm[k] * 1e-6));
+                double truth = phase + 2.0 * 0.005;
+                float e = fabsf(lm_wrap_half(gclock_phase_at(&G, t_mid) -
+                                             lm_wrap01((float)(truth - floor(truth)))));
+                worst = e > worst ? e : worst;
+            }
+        }
+        print_message("%+.0f ppm: worst error %.6f cycle, rate trim %.6f cycle/s\n", ppm[k],
+                      (double)worst, (double)G.rate_trim);
+        assert_true(worst < 5e-5f);
+        /* The trim has the sign of the drift: a fast node clock needs a lower rate. */
+        assert_true(ppm[k] > 0.0 ? G.rate_trim < 0.0f : G.rate_trim > 0.0f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(locks_and_dead_reckons),  cmocka_unit_test(duplicates_and_stale_ignored),
         cmocka_unit_test(invalid_samples_ignored), cmocka_unit_test(jump_and_restart),
         cmocka_unit_test(slew_is_bounded),         cmocka_unit_test(tracks_rate_change),
+        cmocka_unit_test(tracks_clock_drift),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

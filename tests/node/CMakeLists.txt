@@ -12,6 +12,8 @@ if(NOT CMAKE_CROSSCOMPILING OR TARGET leghal_sim)
 endif()
 if(NOT CMAKE_CROSSCOMPILING)
   leg_add_test(test_sim_bus LABELS unit SOURCES test_sim_bus.c LIBS leghal_sim)
+  find_package(Threads REQUIRED)
+  leg_add_test(test_hal_ring LABELS unit SOURCES test_hal_ring.c LIBS leghal legproto Threads::Threads)
   leg_add_test(bench_node_tracking LABELS bench SOURCES bench_node_tracking.c node_harness.c
                LIBS legfw leghal_sim)
   # The cost of one node: static RAM measured from the built objects (firmware/README.md).

@@ -178,6 +178,13 @@ void node_config_default(node_config_t *cfg, uint8_t node_id, uint8_t leg_index,
     cfg->tick_us = 1000u;
 }
 
+/* The state callback the node registers with its port (any context). */
+static void can_state_cb(void *user, hal_can_state_t state, hal_can_counters_t cnt)
+{
+    (void)cnt;
+    node_on_can_state(user, state);
+}
+
 int node_init(node_t *n, const hal_t *hal, const node_config_t *cfg, uint64_t now_us)
 {
     memset(n, 0, sizeof *n);
@@ -197,6 +204,9 @@ int node_init(node_t *n, const hal_t *hal, const node_config_t *cfg, uint64_t no
     n->st.state_since_us = now_us;
     boot(n);
     n->valid = true;
+    if (hal->ops->can_set_state_callback != NULL) {
+        hal->ops->can_set_state_callback(hal->ctx, can_state_cb, n);
+    }
     return HAL_OK;
 }
 

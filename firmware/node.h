@@ -130,8 +130,9 @@ void node_tick(node_t *n, uint64_t now_us);
 /* The control tick period in microseconds (the tick parameter, fixed at init). */
 uint32_t node_tick_period_us(const node_t *n);
 
-/* Reports the controller state to the node (called by the port's state callback or polled;
- * any context). Bus-off is latched in the error register and recovery is requested. */
+/* Reports the controller state to the node (any context). node_init registers it as the
+ * port's state callback when the port has one; a port without callbacks may call it itself.
+ * Bus-off is latched in the error register and recovery is requested from the next tick. */
 void node_on_can_state(node_t *n, hal_can_state_t state);
 
 /* Copies a snapshot of the node's status into out. */

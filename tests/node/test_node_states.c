@@ -290,6 +290,17 @@ static void bus_off_and_rx_overflow(void **state)
 {
     (void)state;
     harness_t *h = one_leg();
+    /* Error-passive through the state callback the node registered: EMCY set, then cleared. */
+    uint32_t set0 = h->emcy_set, clr0 = h->emcy_clear;
+    sim_port_set_can_state(h->port[0], HAL_CAN_ERROR_PASSIVE);
+    h_run(h, 2000);
+    assert_true((st().error & NODE_ERR_CAN_PASSIVE) != 0u);
+    sim_port_set_can_state(h->port[0], HAL_CAN_ERROR_ACTIVE);
+    h_run(h, 2000);
+    assert_true((st().error & NODE_ERR_CAN_PASSIVE) == 0u);
+    assert_int_equal(h->emcy_set - set0, 1);
+    assert_int_equal(h->emcy_clear - clr0, 1);
+    /* Bus-off found by polling alone (callback removed): recovery requested, latched. */
     hal_t hal = sim_port_hal(h->port[0]);
     hal.ops->can_set_state_callback(hal.ctx, NULL, NULL);
     sim_port_set_can_state(h->port[0], HAL_CAN_BUS_OFF);

@@ -1,0 +1,399 @@
+/* Scenario parsing. A line is split into at most SCEN_MAX_TOKENS whitespace-separated words;
+ * every word is checked before anything is stored, so a bad line changes nothing. */
+#include "simscen.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+
+#define SCEN_MAX_TOKENS 24
+#define SCEN_LINE_MAX   1024
+
+static bool scen_fail(char *err, size_t err_len, const char *where, int line, const char *fmt, ...)
+{
+    char reason[SCEN_ERR_LEN];
+    va_list ap;
+    va_start(ap, fmt);
+    (void)vsnprintf(reason, sizeof reason, fmt, ap);
+    va_end(ap);
+    if (err != NULL && err_len > 0) {
+        (void)snprintf(err, err_len, "%s:%d: %s", where, line, reason);
+    }
+    return false;
+}
+
+static bool scen_number(const char *tok, double lo, double hi, double *out)
+{
+    char *end = NULL;
+    double v = strtod(tok, &end);
+    if (end == tok || *end != '\0' || !isfinite(v) || v < lo || v > hi) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+static bool scen_integer(const char *tok, long lo, long hi, long *out)
+{
+    char *end = NULL;
+    long v = strtol(tok, &end, 10);
+    if (end == tok || *end != '\0' || v < lo || v > hi) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+void scen_init(scen_t *sc)
+{
+    memset(sc, 0, sizeof *sc);
+    sc->tick_hz = 1000.0;
+    sc->clock_hz = 100.0;
+    sc->telemetry_hz = 100.0;
+    sc->seed = 1;
+}
+
+const char *scen_fault_name(scen_fault_t f)
+{
+    switch (f) {
+    case SCEN_FAULT_CLEAR:
+        return "clear";
+    case SCEN_FAULT_LOSS:
+        return "loss";
+    case SCEN_FAULT_JITTER:
+        return "jitter";
+    case SCEN_FAULT_DUP:
+        return "dup";
+    case SCEN_FAULT_REORDER:
+        return "reorder";
+    case SCEN_FAULT_FOREIGN:
+        return "foreign";
+    case SCEN_FAULT_MASTER_STOP:
+        return "master_stop";
+    case SCEN_FAULT_KILL:
+        return "kill";
+    }
+    return "?";
+}
+
+typedef struct scen_fault_spec {
+    scen_fault_t kind;
+    double lo, hi; /* range of the value */
+    bool needs_value;
+} scen_fault_spec_t;
+
+static const scen_fault_spec_t scen_faults[] = {
+    {SCEN_FAULT_CLEAR, 0.0, 0.0, false},       {SCEN_FAULT_LOSS, 0.0, 1.0, true},
+    {SCEN_FAULT_JITTER, 0.0, 0.1, true},       {SCEN_FAULT_DUP, 0.0, 1.0, true},
+    {SCEN_FAULT_REORDER, 0.0, 1.0, true},      {SCEN_FAULT_FOREIGN, 0.0, 0.95, true},
+    {SCEN_FAULT_MASTER_STOP, 0.0, 60.0, true}, {SCEN_FAULT_KILL, 0.0, 126.0, true},
+};
+
+static bool scen_parse_gait_args(scen_event_t *ev, char **tok, int n, const char *where, int line,
+                                 char *err, size_t err_len)
+{
+    for (int i = 0; i < n; i += 2) {
+        if (i + 1 >= n) {
+            return scen_fail(err, err_len, where, line, "'%s' needs a value", tok[i]);
+        }
+        const char *key = tok[i];
+        const char *val = tok[i + 1];
+        double v = 0.0;
+        double *dst = NULL;
+        double lo = 0.0;
+        double hi = 0.0;
+        if (strcmp(key, "speed") == 0 || strcmp(key, "vx") == 0) {
+            dst = &ev->vx, lo = -5.0, hi = 5.0;
+        } else if (strcmp(key, "vy") == 0) {
+            dst = &ev->vy, lo = -5.0, hi = 5.0;
+        } else if (strcmp(key, "turn") == 0 || strcmp(key, "yaw") == 0) {
+            dst = &ev->yaw_rate, lo = -5.0, hi = 5.0;
+        } else if (strcmp(key, "period") == 0) {
+            dst = &ev->period, lo = 0.05, hi = 20.0;
+        } else if (strcmp(key, "height") == 0) {
+            dst = &ev->height, lo = 0.01, hi = 2.0;
+        } else if (strcmp(key, "step_height") == 0) {
+            dst = &ev->step_height, lo = 0.0, hi = 1.0;
+        } else {
+            return scen_fail(err, err_len, where, line,
+                             "unknown key '%s' (speed, vx, vy, turn, yaw, period, height, "
+                             "step_height)",
+                             key);
+        }
+        if (!scen_number(val, lo, hi, &v)) {
+            return scen_fail(err, err_len, where, line, "%s: '%s' is not a number in [%g, %g]", key,
+                             val, lo, hi);
+        }
+        *dst = v;
+    }
+    return true;
+}
+
+static bool scen_parse_event(scen_t *sc, char **tok, int n, const char *where, int line,
+                             scen_gait_lookup_fn lookup, char *err, size_t err_len)
+{
+    scen_event_t ev;
+    memset(&ev, 0, sizeof ev);
+    ev.line = line;
+    ev.gait = -1;
+    ev.vx = ev.vy = ev.yaw_rate = ev.period = ev.height = ev.step_height = NAN;
+    if (n < 3) {
+        return scen_fail(err, err_len, where, line, "'at' needs a time and an action");
+    }
+    if (!scen_number(tok[1], 0.0, 1e6, &ev.t)) {
+        return scen_fail(err, err_len, where, line, "time '%s' is not a number of seconds >= 0",
+                         tok[1]);
+    }
+    const char *verb = tok[2];
+    char **args = tok + 3;
+    int nargs = n - 3;
+    if (strcmp(verb, "gait") == 0) {
+        ev.kind = SCEN_GAIT;
+        if (nargs < 1) {
+            return scen_fail(err, err_len, where, line, "'gait' needs a gait name");
+        }
+        ev.gait = lookup != NULL ? lookup(args[0]) : -1;
+        if (ev.gait < 0) {
+            return scen_fail(err, err_len, where, line, "unknown gait '%s'", args[0]);
+        }
+        if (!scen_parse_gait_args(&ev, args + 1, nargs - 1, where, line, err, err_len)) {
+            return false;
+        }
+    } else if (strcmp(verb, "motion") == 0) {
+        ev.kind = SCEN_GAIT;
+        if (nargs < 2) {
+            return scen_fail(err, err_len, where, line, "'motion' needs key value pairs");
+        }
+        if (!scen_parse_gait_args(&ev, args, nargs, where, line, err, err_len)) {
+            return false;
+        }
+    } else if (strcmp(verb, "fault") == 0) {
+        ev.kind = SCEN_FAULT;
+        if (nargs < 1) {
+            return scen_fail(err, err_len, where, line, "'fault' needs a kind");
+        }
+        const scen_fault_spec_t *spec = NULL;
+        for (size_t i = 0; i < sizeof scen_faults / sizeof scen_faults[0]; i++) {
+            if (strcmp(args[0], scen_fault_name(scen_faults[i].kind)) == 0) {
+                spec = &scen_faults[i];
+            }
+        }
+        if (spec == NULL) {
+            return scen_fail(err, err_len, where, line,
+                             "unknown fault '%s' (clear, loss, jitter, dup, reorder, foreign, "
+                             "master_stop, kill)",
+                             args[0]);
+        }
+        ev.fault = spec->kind;
+        if (spec->needs_value != (nargs == 2) || nargs > 2) {
+            return scen_fail(err, err_len, where, line, "fault %s takes %s", args[0],
+                             spec->needs_value ? "one value" : "no value");
+        }
+        if (spec->needs_value && !scen_number(args[1], spec->lo, spec->hi, &ev.value)) {
+            return scen_fail(err, err_len, where, line,
+                             "fault %s: '%s' is not a number in [%g, %g]", args[0], args[1],
+                             spec->lo, spec->hi);
+        }
+        if (ev.fault == SCEN_FAULT_KILL && ev.value != floor(ev.value)) {
+            return scen_fail(err, err_len, where, line, "fault kill: leg index must be whole");
+        }
+    } else {
+        static const struct {
+            const char *name;
+            scen_kind_t kind;
+        } simple[] = {{"estop", SCEN_ESTOP},
+                      {"reset", SCEN_RESET},
+                      {"stop", SCEN_STOP},
+                      {"start", SCEN_START},
+                      {"end", SCEN_END}};
+        bool found = false;
+        for (size_t i = 0; i < sizeof simple / sizeof simple[0]; i++) {
+            if (strcmp(verb, simple[i].name) == 0) {
+                ev.kind = simple[i].kind;
+                found = true;
+            }
+        }
+        if (!found) {
+            return scen_fail(err, err_len, where, line,
+                             "unknown action '%s' (gait, motion, fault, estop, reset, stop, "
+                             "start, end)",
+                             verb);
+        }
+        if (nargs != 0) {
+            return scen_fail(err, err_len, where, line, "'%s' takes no arguments", verb);
+        }
+    }
+    if (sc->n_events >= SCEN_MAX_EVENTS) {
+        return scen_fail(err, err_len, where, line, "more than %d events", SCEN_MAX_EVENTS);
+    }
+    sc->events[sc->n_events++] = ev;
+    return true;
+}
+
+static bool scen_parse_setting(scen_t *sc, char **tok, int n, const char *where, int line,
+                               char *err, size_t err_len)
+{
+    const char *key = tok[0];
+    if (n != 2) {
+        return scen_fail(err, err_len, where, line, "'%s' takes exactly one value", key);
+    }
+    const char *val = tok[1];
+    double v = 0.0;
+    long k = 0;
+    if (strcmp(key, "robot") == 0) {
+        if (strlen(val) >= SCEN_NAME_LEN) {
+            return scen_fail(err, err_len, where, line, "robot name too long");
+        }
+        (void)snprintf(sc->robot, sizeof sc->robot, "%s", val);
+    } else if (strcmp(key, "legs") == 0) {
+        if (!scen_integer(val, 2, 64, &k) || k % 2 != 0) {
+            return scen_fail(err, err_len, where, line, "legs: '%s' is not an even count 2..64",
+                             val);
+        }
+        sc->legs = (int)k;
+    } else if (strcmp(key, "waves") == 0) {
+        if (!scen_integer(val, 1, 8, &k)) {
+            return scen_fail(err, err_len, where, line, "waves: '%s' is not a count 1..8", val);
+        }
+        sc->waves = (int)k;
+    } else if (strcmp(key, "seed") == 0) {
+        if (!scen_integer(val, 0, 2147483647L, &k)) {
+            return scen_fail(err, err_len, where, line, "seed: '%s' is not an integer >= 0", val);
+        }
+        sc->seed = (unsigned long)k;
+    } else {
+        static const struct {
+            const char *name;
+            double lo, hi;
+            size_t offset;
+        } nums[] = {{"duration", 0.001, 1e6, offsetof(scen_t, duration)},
+                    {"tick_hz", 100.0, 20000.0, offsetof(scen_t, tick_hz)},
+                    {"clock_hz", 1.0, 2000.0, offsetof(scen_t, clock_hz)},
+                    {"telemetry_hz", 1.0, 2000.0, offsetof(scen_t, telemetry_hz)}};
+        for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++) {
+            if (strcmp(key, nums[i].name) == 0) {
+                if (!scen_number(val, nums[i].lo, nums[i].hi, &v)) {
+                    return scen_fail(err, err_len, where, line,
+                                     "%s: '%s' is not a number in [%g, %g]", key, val, nums[i].lo,
+                                     nums[i].hi);
+                }
+                double *dst = (double *)(void *)((char *)sc + nums[i].offset);
+                *dst = v;
+                return true;
+            }
+        }
+        return scen_fail(err, err_len, where, line,
+                         "unknown setting '%s' (robot, legs, waves, duration, tick_hz, clock_hz, "
+                         "telemetry_hz, seed, or 'at TIME ...')",
+                         key);
+    }
+    return true;
+}
+
+bool scen_parse_line(scen_t *sc, const char *text, const char *where, int line,
+                     scen_gait_lookup_fn lookup, char *err, size_t err_len)
+{
+    char buf[SCEN_LINE_MAX];
+    size_t len = strlen(text);
+    if (len >= sizeof buf) {
+        return scen_fail(err, err_len, where, line, "line longer than %d characters",
+                         SCEN_LINE_MAX - 1);
+    }
+    memcpy(buf, text, len + 1);
+    char *hash = strchr(buf, '#');
+    if (hash != NULL) {
+        *hash = '\0';
+    }
+    char *tok[SCEN_MAX_TOKENS];
+    int n = 0;
+    char *save = NULL;
+    for (char *t = strtok_r(buf, " \t\r\n", &save); t != NULL;
+         t = strtok_r(NULL, " \t\r\n", &save)) {
+        if (n == SCEN_MAX_TOKENS) {
+            return scen_fail(err, err_len, where, line, "more than %d words", SCEN_MAX_TOKENS);
+        }
+        tok[n++] = t;
+    }
+    if (n == 0) {
+        return true;
+    }
+    scen_t copy = *sc; /* a failing line must leave the scenario unchanged */
+    bool ok;
+    if (strcmp(tok[0], "at") == 0) {
+        ok = scen_parse_event(&copy, tok, n, where, line, lookup, err, err_len);
+    } else {
+        ok = scen_parse_setting(&copy, tok, n, where, line, err, err_len);
+    }
+    if (ok) {
+        *sc = copy;
+    }
+    return ok;
+}
+
+bool scen_parse_stream(scen_t *sc, FILE *in, const char *where, scen_gait_lookup_fn lookup,
+                       char *err, size_t err_len)
+{
+    char *buf = NULL;
+    size_t cap = 0;
+    int line = 0;
+    bool ok = true;
+    for (;;) {
+        ssize_t got = getline(&buf, &cap, in);
+        if (got < 0) {
+            break;
+        }
+        line++;
+        if (memchr(buf, '\0', (size_t)got) != NULL) {
+            ok = scen_fail(err, err_len, where, line, "NUL byte in line");
+            break;
+        }
+        if (!scen_parse_line(sc, buf, where, line, lookup, err, err_len)) {
+            ok = false;
+            break;
+        }
+    }
+    free(buf);
+    if (ok && ferror(in)) {
+        ok = scen_fail(err, err_len, where, line + 1, "read error");
+    }
+    return ok;
+}
+
+bool scen_finish(scen_t *sc, char *err, size_t err_len)
+{
+    /* insertion sort: stable, and the list is short */
+    for (int i = 1; i < sc->n_events; i++) {
+        scen_event_t ev = sc->events[i];
+        int j = i - 1;
+        while (j >= 0 && sc->events[j].t > ev.t) {
+            sc->events[j + 1] = sc->events[j];
+            j--;
+        }
+        sc->events[j + 1] = ev;
+    }
+    if (sc->n_events == 0 || sc->events[0].kind != SCEN_GAIT || sc->events[0].gait < 0) {
+        (void)snprintf(err, err_len, "the scenario needs a first event 'at T gait NAME ...'");
+        return false;
+    }
+    double last = sc->events[sc->n_events - 1].t;
+    for (int i = 0; i < sc->n_events; i++) {
+        if (sc->events[i].kind == SCEN_END) {
+            last = sc->events[i].t;
+            if (sc->duration <= 0.0 || sc->duration > last) {
+                sc->duration = last;
+            }
+            break;
+        }
+    }
+    if (sc->duration <= 0.0) {
+        sc->duration = last + 2.0;
+    }
+    if (sc->duration < last) {
+        (void)snprintf(err, err_len, "duration %g s ends before the last event at %g s (line %d)",
+                       sc->duration, last, sc->events[sc->n_events - 1].line);
+        return false;
+    }
+    return true;
+}

@@ -1,0 +1,200 @@
+/* The replay port's HAL ops. They mirror hal/sim's port semantics on purpose: a difference
+ * here would make a replayed node diverge from the simulated one. */
+#include "replay_port.h"
+
+#include <string.h>
+
+void replay_port_init(replay_port_t *p, size_t store_size, replay_tx_cb_t tx, void *tx_user)
+{
+    memset(p, 0, sizeof *p);
+    p->tx = tx;
+    p->tx_user = tx_user;
+    p->can_state = HAL_CAN_ERROR_ACTIVE;
+    p->store_size = store_size > REPLAY_STORE_MAX ? REPLAY_STORE_MAX : store_size;
+    memset(p->store, 0xFF, sizeof p->store);
+}
+
+void replay_port_set_time(replay_port_t *p, uint64_t t_us)
+{
+    p->now_us = t_us;
+}
+
+bool replay_port_accepts(const replay_port_t *p, const proto_frame_t *frame)
+{
+    if (p->nfilters == 0u) {
+        return true;
+    }
+    bool ext = (frame->flags & PROTO_FRAME_EXT) != 0u;
+    for (size_t i = 0; i < p->nfilters; i++) {
+        const hal_can_filter_t *flt = &p->filters[i];
+        if (flt->ext == ext && (frame->id & flt->mask) == (flt->id & flt->mask)) {
+            return true;
+        }
+    }
+    return false;
+}
+
+static int rp_can_send(void *ctx, const proto_frame_t *frame)
+{
+    replay_port_t *p = ctx;
+    if (frame == NULL || frame->len > 8u) {
+        return HAL_EINVAL;
+    }
+    if (p->can_state == HAL_CAN_BUS_OFF || p->can_state == HAL_CAN_STOPPED) {
+        return HAL_ENETDOWN;
+    }
+    p->tx_frames++;
+    if (p->tx != NULL) {
+        p->tx(p->tx_user, frame, p->now_us);
+    }
+    return HAL_OK;
+}
+
+static int rp_can_set_filters(void *ctx, const hal_can_filter_t *filters, size_t n)
+{
+    replay_port_t *p = ctx;
+    if (n > HAL_CAN_MAX_FILTERS) {
+        return HAL_ENOSPC;
+    }
+    if (n > 0u && filters == NULL) {
+        return HAL_EINVAL;
+    }
+    for (size_t i = 0; i < n; i++) {
+        uint32_t lim = filters[i].ext ? 0x1FFFFFFFu : 0x7FFu;
+        if (filters[i].id > lim || filters[i].mask > lim) {
+            return HAL_EINVAL;
+        }
+    }
+    for (size_t i = 0; i < n; i++) {
+        p->filters[i] = filters[i];
+    }
+    p->nfilters = n;
+    return HAL_OK;
+}
+
+static hal_can_state_t rp_can_get_state(void *ctx, hal_can_counters_t *cnt)
+{
+    const replay_port_t *p = ctx;
+    if (cnt != NULL) {
+        cnt->tec = 0u;
+        cnt->rec = 0u;
+    }
+    return p->can_state;
+}
+
+static void rp_can_set_state_callback(void *ctx, hal_can_state_cb_t cb, void *user)
+{
+    replay_port_t *p = ctx;
+    p->state_cb = cb;
+    p->state_user = user;
+}
+
+static int rp_can_recover(void *ctx)
+{
+    replay_port_t *p = ctx;
+    p->can_state = HAL_CAN_ERROR_ACTIVE;
+    return HAL_OK;
+}
+
+static uint64_t rp_time_us(void *ctx)
+{
+    const replay_port_t *p = ctx;
+    return p->now_us;
+}
+
+static int rp_joint_enable(void *ctx, bool enable)
+{
+    replay_port_t *p = ctx;
+    p->joints_enabled = enable;
+    return HAL_OK;
+}
+
+static int rp_joint_write(void *ctx, const float position[HAL_JOINTS])
+{
+    replay_port_t *p = ctx;
+    memcpy(p->joint_pos, position, sizeof p->joint_pos);
+    p->joint_writes++;
+    return HAL_OK;
+}
+
+static int rp_joint_read(void *ctx, hal_joint_feedback_t *fb)
+{
+    const replay_port_t *p = ctx;
+    memset(fb, 0, sizeof *fb);
+    for (unsigned j = 0; j < HAL_JOINTS; j++) {
+        fb->position[j] = p->joint_pos[j]; /* ideal drives, as in hal/sim */
+        fb->flags[j] = HAL_JOINT_FB_VALID;
+    }
+    return HAL_OK;
+}
+
+static size_t rp_store_size(void *ctx)
+{
+    const replay_port_t *p = ctx;
+    return p->store_size;
+}
+
+static int rp_store_read(void *ctx, uint32_t off, void *buf, size_t len)
+{
+    const replay_port_t *p = ctx;
+    if (off > p->store_size || len > p->store_size - off) {
+        return HAL_EINVAL;
+    }
+    memcpy(buf, &p->store[off], len);
+    return HAL_OK;
+}
+
+static int rp_store_write(void *ctx, uint32_t off, const void *buf, size_t len)
+{
+    replay_port_t *p = ctx;
+    if (off > p->store_size || len > p->store_size - off) {
+        return HAL_EINVAL;
+    }
+    const uint8_t *src = buf;
+    for (size_t i = 0; i < len; i++) {
+        p->store[off + i] &= src[i]; /* flash: programming only clears bits */
+    }
+    return HAL_OK;
+}
+
+static int rp_store_erase(void *ctx)
+{
+    replay_port_t *p = ctx;
+    memset(p->store, 0xFF, sizeof p->store);
+    return HAL_OK;
+}
+
+static int rp_watchdog_start(void *ctx, uint32_t timeout_ms)
+{
+    (void)ctx;
+    return timeout_ms == 0u ? HAL_EINVAL : HAL_OK;
+}
+
+static void rp_watchdog_kick(void *ctx)
+{
+    (void)ctx;
+}
+
+static const hal_ops_t replay_ops = {
+    .can_send = rp_can_send,
+    .can_set_filters = rp_can_set_filters,
+    .can_get_state = rp_can_get_state,
+    .can_set_state_callback = rp_can_set_state_callback,
+    .can_recover = rp_can_recover,
+    .time_us = rp_time_us,
+    .joint_enable = rp_joint_enable,
+    .joint_write = rp_joint_write,
+    .joint_read = rp_joint_read,
+    .store_size = rp_store_size,
+    .store_read = rp_store_read,
+    .store_write = rp_store_write,
+    .store_erase = rp_store_erase,
+    .watchdog_start = rp_watchdog_start,
+    .watchdog_kick = rp_watchdog_kick,
+};
+
+hal_t replay_port_hal(replay_port_t *p)
+{
+    hal_t h = {&replay_ops, p};
+    return h;
+}

@@ -1,0 +1,209 @@
+/* Plot layout. Both plots share a left margin for the row names and a bottom axis. */
+#include "simplot.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "simsvg.h"
+
+#define PL_LEFT   70.0
+#define PL_RIGHT  110.0
+#define PL_TOP    50.0
+#define PL_WIDTH  640.0
+#define PL_ROW_H  26.0
+#define PL_BAR_H  14.0
+#define PL_BOTTOM 50.0
+
+static const char *const plot_colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                           "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+
+bool plot_add_support(plot_footfall_t *p, int row, double from, double to, bool wrap)
+{
+    plot_row_t *r = &p->rows[row];
+    if (wrap) {
+        double len = to - from;
+        if (len >= 1.0) {
+            from = 0.0, to = 1.0;
+        } else {
+            from -= floor(from);
+            to = from + len;
+            if (to > 1.0) {
+                if (!plot_add_support(p, row, 0.0, to - 1.0, false)) {
+                    return false;
+                }
+                to = 1.0;
+            }
+        }
+    }
+    if (from < p->x_from) {
+        from = p->x_from;
+    }
+    if (to > p->x_to) {
+        to = p->x_to;
+    }
+    if (to <= from) {
+        return true;
+    }
+    if (r->n_bars >= PLOT_MAX_BARS) {
+        return false;
+    }
+    r->bar_from[r->n_bars] = from;
+    r->bar_to[r->n_bars] = to;
+    r->n_bars++;
+    return true;
+}
+
+static double plot_x(const plot_footfall_t *p, double x)
+{
+    return PL_LEFT + (x - p->x_from) / (p->x_to - p->x_from) * PL_WIDTH;
+}
+
+/* A tick step of 1, 2 or 5 times a power of ten giving about 10 ticks. */
+static double plot_tick_step(double span)
+{
+    double raw = span / 10.0;
+    double mag = pow(10.0, floor(log10(raw)));
+    double n = raw / mag;
+    return (n < 1.5 ? 1.0 : (n < 3.5 ? 2.0 : (n < 7.5 ? 5.0 : 10.0))) * mag;
+}
+
+static void plot_axis(svg_t *s, double x0, double x1, double y, double from, double to,
+                      const char *label)
+{
+    char buf[32];
+    svg_line(s, x0, y, x1, y, "black", 1.0, false);
+    double step = plot_tick_step(to - from);
+    for (double v = ceil(from / step - 1e-9) * step; v <= to + 1e-9; v += step) {
+        double x = x0 + (v - from) / (to - from) * (x1 - x0);
+        svg_line(s, x, y, x, y + 5.0, "black", 1.0, false);
+        (void)snprintf(buf, sizeof buf, "%g", fabs(v) < 1e-12 ? 0.0 : v);
+        svg_text(s, x, y + 18.0, 11.0, "middle", "black", buf);
+    }
+    svg_text(s, (x0 + x1) / 2.0, y + 36.0, 12.0, "middle", "black", label);
+}
+
+/* Phases are written as the lecture writes them: ".25", ".0". */
+static void plot_phase_label(char *buf, size_t len, double v)
+{
+    char tmp[16];
+    (void)snprintf(tmp, sizeof tmp, "%.2f", v);
+    size_t n = 0;
+    while (tmp[n] != '\0') {
+        n++;
+    }
+    while (n > 3 && tmp[n - 1] == '0') { /* "0.50" -> "0.5", "0.00" -> "0.0" */
+        tmp[--n] = '\0';
+    }
+    (void)snprintf(buf, len, "%s", tmp[0] == '0' ? tmp + 1 : tmp);
+}
+
+bool plot_footfall_svg(const plot_footfall_t *p, const char *path)
+{
+    double h = PL_TOP + p->n_rows * PL_ROW_H + PL_BOTTOM;
+    svg_t s;
+    if (!svg_open(&s, path, PL_LEFT + PL_WIDTH + PL_RIGHT, h)) {
+        return false;
+    }
+    svg_text(&s, PL_LEFT + PL_WIDTH / 2.0, 24.0, 15.0, "middle", "black", p->title);
+    svg_text(&s, PL_LEFT + PL_WIDTH + 10.0, PL_TOP - 8.0, 11.0, "start", "#555",
+             "trigger  duty");
+    double y_axis = PL_TOP + p->n_rows * PL_ROW_H + 4.0;
+    for (int m = 0; m < p->n_marks; m++) {
+        double x = plot_x(p, p->marks[m]);
+        svg_line(&s, x, PL_TOP - 4.0, x, y_axis, "#999", 1.0, true);
+    }
+    for (int i = 0; i < p->n_rows; i++) {
+        const plot_row_t *r = &p->rows[i];
+        double y = PL_TOP + i * PL_ROW_H;
+        double yc = y + PL_ROW_H / 2.0;
+        svg_text(&s, PL_LEFT - 10.0, yc + 4.0, 12.0, "end", "black", r->name);
+        svg_line(&s, PL_LEFT, yc, PL_LEFT + PL_WIDTH, yc, "#ccc", 1.0, false);
+        for (int b = 0; b < r->n_bars; b++) {
+            double x0 = plot_x(p, r->bar_from[b]);
+            double x1 = plot_x(p, r->bar_to[b]);
+            svg_rect(&s, x0, yc - PL_BAR_H / 2.0, x1 - x0, PL_BAR_H, "black", "none");
+        }
+        char buf[48];
+        char tr[16] = "-";
+        char du[16] = "-";
+        if (isfinite(r->trigger)) {
+            plot_phase_label(tr, sizeof tr, r->trigger);
+        }
+        if (isfinite(r->duty)) {
+            plot_phase_label(du, sizeof du, r->duty);
+        }
+        (void)snprintf(buf, sizeof buf, "%s  %s", tr, du);
+        svg_text(&s, PL_LEFT + PL_WIDTH + 10.0, yc + 4.0, 12.0, "start", "black", buf);
+        /* lift-off (the trigger, step phase 0) of a single-cycle diagram */
+        if (isfinite(r->trigger) && p->x_from == 0.0 && p->x_to == 1.0) {
+            double x = plot_x(p, r->trigger - floor(r->trigger));
+            svg_line(&s, x, yc - PL_BAR_H / 2.0 - 4.0, x, yc + PL_BAR_H / 2.0 + 4.0, "#d62728",
+                     2.0, false);
+        }
+    }
+    plot_axis(&s, PL_LEFT, PL_LEFT + PL_WIDTH, y_axis, p->x_from, p->x_to, p->x_label);
+    return svg_close(&s);
+}
+
+bool plot_joints_svg(const plot_joints_t *p, const char *path)
+{
+    static const char *const joint_names[3] = {"hip Z (rad)", "hip X (rad)", "knee (rad)"};
+    const double panel_h = 160.0;
+    const double gap = 40.0;
+    double h = PL_TOP + 3 * (panel_h + gap) + PL_BOTTOM;
+    svg_t s;
+    if (!svg_open(&s, path, PL_LEFT + PL_WIDTH + PL_RIGHT, h)) {
+        return false;
+    }
+    svg_text(&s, PL_LEFT + PL_WIDTH / 2.0, 24.0, 15.0, "middle", "black", p->title);
+    double t0 = p->n > 0 ? p->t[0] : 0.0;
+    double t1 = p->n > 0 ? p->t[p->n - 1] : 1.0;
+    if (t1 <= t0) {
+        t1 = t0 + 1.0;
+    }
+    static double xs[PLOT_MAX_SAMPLES];
+    static double ys[PLOT_MAX_SAMPLES];
+    int n = p->n < PLOT_MAX_SAMPLES ? p->n : PLOT_MAX_SAMPLES;
+    for (int j = 0; j < 3; j++) {
+        double top = PL_TOP + j * (panel_h + gap);
+        double lo = 1e9, hi = -1e9;
+        for (int l = 0; l < p->n_legs; l++) {
+            for (int k = 0; k < n; k++) {
+                double v = p->q[l][j][k];
+                if (isfinite(v)) {
+                    lo = v < lo ? v : lo;
+                    hi = v > hi ? v : hi;
+                }
+            }
+        }
+        if (hi < lo) {
+            lo = -1.0, hi = 1.0;
+        }
+        if (hi - lo < 1e-3) {
+            lo -= 0.05, hi += 0.05;
+        }
+        svg_rect(&s, PL_LEFT, top, PL_WIDTH, panel_h, "none", "#888");
+        svg_text(&s, PL_LEFT - 8.0, top + 12.0, 10.0, "end", "black", "");
+        char buf[32];
+        (void)snprintf(buf, sizeof buf, "%.2f", hi);
+        svg_text(&s, PL_LEFT - 6.0, top + 10.0, 10.0, "end", "black", buf);
+        (void)snprintf(buf, sizeof buf, "%.2f", lo);
+        svg_text(&s, PL_LEFT - 6.0, top + panel_h, 10.0, "end", "black", buf);
+        svg_text(&s, PL_LEFT + 4.0, top - 6.0, 12.0, "start", "black", joint_names[j]);
+        for (int l = 0; l < p->n_legs; l++) {
+            for (int k = 0; k < n; k++) {
+                xs[k] = PL_LEFT + (p->t[k] - t0) / (t1 - t0) * PL_WIDTH;
+                ys[k] = top + panel_h - (p->q[l][j][k] - lo) / (hi - lo) * panel_h;
+            }
+            const char *colour = plot_colours[l % 8];
+            svg_polyline(&s, xs, ys, n, colour, 1.2);
+            if (j == 0) {
+                svg_text(&s, PL_LEFT + PL_WIDTH + 10.0, top + 14.0 + 14.0 * l, 11.0, "start",
+                         colour, p->names[l]);
+            }
+        }
+    }
+    plot_axis(&s, PL_LEFT, PL_LEFT + PL_WIDTH, PL_TOP + 3 * (panel_h + gap) - gap + 4.0, t0, t1,
+              "time (s)");
+    return svg_close(&s);
+}

@@ -11,9 +11,9 @@
 #include "simplot.h"
 
 typedef struct ff_leg {
-    int stage;          /* last stage seen, -1 before the first LEG_STATE */
-    double last_t;      /* time of the last LEG_STATE, s */
-    double change_t;    /* estimated time of the last stage change, s (NaN: none yet) */
+    int stage;                 /* last stage seen, -1 before the first LEG_STATE */
+    double last_t;             /* time of the last LEG_STATE, s */
+    double change_t;           /* estimated time of the last stage change, s (NaN: none yet) */
     double lift_sin, lift_cos; /* sums for the circular mean of lift-off phases */
     int n_lift;
     double support_cycles; /* sum of support durations, in gait cycles */

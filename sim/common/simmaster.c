@@ -29,8 +29,7 @@ void gm_set_gait(gm_t *m, uint8_t gait, double period_s)
 bool gm_set_motion(gm_t *m, double vx, double vy, double yaw_rate, double height,
                    double step_height)
 {
-    proto_motion_t mo = {(float)vx, (float)vy, (float)yaw_rate, (float)height,
-                         (float)step_height};
+    proto_motion_t mo = {(float)vx, (float)vy, (float)yaw_rate, (float)height, (float)step_height};
     proto_frame_t f;
     if (proto_pack_motion(&mo, &f) != PROTO_OK) {
         return false;

@@ -18,10 +18,10 @@ typedef struct gm {
     uint64_t next_motion_us;
     uint64_t last_us;
     bool started;
-    double phase;     /* gait phase, cycles in [0, 1) */
-    double rate;      /* cycles per second, quantised to the GAIT_CLOCK step */
+    double phase; /* gait phase, cycles in [0, 1) */
+    double rate;  /* cycles per second, quantised to the GAIT_CLOCK step */
     uint8_t gait;
-    uint8_t mode;     /* proto_clock_mode_t */
+    uint8_t mode; /* proto_clock_mode_t */
     uint16_t seq;
     proto_motion_t motion;
     uint64_t silent_until_us; /* master fault: nothing is sent before this time */

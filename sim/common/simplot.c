@@ -105,8 +105,7 @@ bool plot_footfall_svg(const plot_footfall_t *p, const char *path)
         return false;
     }
     svg_text(&s, PL_LEFT + PL_WIDTH / 2.0, 24.0, 15.0, "middle", "black", p->title);
-    svg_text(&s, PL_LEFT + PL_WIDTH + 10.0, PL_TOP - 8.0, 11.0, "start", "#555",
-             "trigger  duty");
+    svg_text(&s, PL_LEFT + PL_WIDTH + 10.0, PL_TOP - 8.0, 11.0, "start", "#555", "trigger  duty");
     double y_axis = PL_TOP + p->n_rows * PL_ROW_H + 4.0;
     for (int m = 0; m < p->n_marks; m++) {
         double x = plot_x(p, p->marks[m]);
@@ -137,8 +136,8 @@ bool plot_footfall_svg(const plot_footfall_t *p, const char *path)
         /* lift-off (the trigger, step phase 0) of a single-cycle diagram */
         if (isfinite(r->trigger) && p->x_from == 0.0 && p->x_to == 1.0) {
             double x = plot_x(p, r->trigger - floor(r->trigger));
-            svg_line(&s, x, yc - PL_BAR_H / 2.0 - 4.0, x, yc + PL_BAR_H / 2.0 + 4.0, "#d62728",
-                     2.0, false);
+            svg_line(&s, x, yc - PL_BAR_H / 2.0 - 4.0, x, yc + PL_BAR_H / 2.0 + 4.0, "#d62728", 2.0,
+                     false);
         }
     }
     plot_axis(&s, PL_LEFT, PL_LEFT + PL_WIDTH, y_axis, p->x_from, p->x_to, p->x_label);

@@ -7,8 +7,8 @@
 
 #include "simprofile.h"
 
-#define PLOT_MAX_BARS  4096 /* support intervals per leg */
-#define PLOT_MAX_MARKS 64   /* dashed cycle lines */
+#define PLOT_MAX_BARS  512 /* support intervals per leg */
+#define PLOT_MAX_MARKS 64  /* dashed cycle lines */
 
 typedef struct plot_row {
     char name[8];
@@ -43,8 +43,8 @@ typedef struct plot_joints {
     char title[96];
     int n_legs;
     char names[PROF_MAX_LEGS][8];
-    int n; /* samples */
-    double *t;            /* n times, s */
+    int n;                       /* samples */
+    double *t;                   /* n times, s */
     double *q[PROF_MAX_LEGS][3]; /* per leg and joint, n values in rad */
 } plot_joints_t;
 

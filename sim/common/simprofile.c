@@ -79,7 +79,7 @@ bool prof_build(prof_t *p, const char *name, int legs, int waves)
         return false;
     }
     (void)snprintf(p->name, sizeof p->name, "%s", name);
-    p->waves = waves > 0 ? waves : 2;
+    p->waves = waves > 0 ? waves : (strcmp(name, "centipede") == 0 ? 2 : 1);
     if (strcmp(name, "biped") == 0) {
         static const int g[] = {G_BIPED_WALK, G_BIPED_RUN};
         p->hip_offset = 0.04, p->thigh = 0.25, p->calf = 0.25, p->height = 0.42;

@@ -12,6 +12,7 @@ void gm_init(gm_t *m, double clock_hz, double motion_hz)
     m->motion_period_us = (uint32_t)llround(1e6 / motion_hz);
     m->mode = PROTO_CLOCK_HOLD;
     m->gait = PROTO_GAIT_STAND;
+    m->oneoff_per_poll = 4;
 }
 
 void gm_set_gait(gm_t *m, uint8_t gait, double period_s)
@@ -105,7 +106,7 @@ int gm_poll(gm_t *m, uint64_t t_us, proto_frame_t *out, int max)
     int n = 0;
     if (!silent) {
         int k = 0;
-        while (k < m->n_queued && n < max) {
+        while (k < m->n_queued && n < max && k < m->oneoff_per_poll) {
             out[n++] = m->queue[k++];
         }
         memmove(m->queue, m->queue + k, (size_t)(m->n_queued - k) * sizeof m->queue[0]);

@@ -9,7 +9,7 @@
 
 #include "legproto.h"
 
-#define GM_QUEUE 64 /* one-off frames (commands, parameter writes) waiting to be sent */
+#define GM_QUEUE 1024 /* one-off frames (commands, parameter writes) waiting to be sent */
 
 typedef struct gm {
     uint32_t clock_period_us;
@@ -29,6 +29,7 @@ typedef struct gm {
     proto_frame_t queue[GM_QUEUE];
     uint32_t sent;
     uint8_t param_seq; /* PARAM_REQ sequence numbers */
+    int oneoff_per_poll; /* one-off frames sent per gm_poll at most (the TX queue is short) */
 } gm_t;
 
 /* Sets up a master that broadcasts the clock at clock_hz and the motion at motion_hz, both
@@ -56,7 +57,8 @@ bool gm_param_u32(gm_t *m, uint8_t node, uint16_t index, uint32_t value);
 void gm_silence(gm_t *m, uint64_t until_us);
 
 /* Advances the master to t_us and copies the frames due at t_us into out (at most max).
- * Returns how many. Queued one-off frames come first, then GAIT_CLOCK, then MOTION. */
+ * Returns how many. Queued one-off frames come first (at most oneoff_per_poll), then
+ * GAIT_CLOCK, then MOTION. */
 int gm_poll(gm_t *m, uint64_t t_us, proto_frame_t *out, int max);
 
 #endif

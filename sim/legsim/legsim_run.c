@@ -1,0 +1,735 @@
+/* legsim's simulation loop. One pass per control tick T (all nodes tick together):
+ *   1. the bus runs to T, delivering every frame that ended by T to the nodes' rings;
+ *   2. scenario events due at T are applied, the master queues its frames at T;
+ *   3. every live node ticks at T (its frames start arbitration at T);
+ *   4. the world reads every leg's joint outputs and moves the body.
+ * legreplay feeds a node by the same rule (frames ending at or before T come before the tick
+ * at T), which is what makes a replay reproduce the simulation frame for frame. */
+#include "legsim_run.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gait.h"
+#include "leg_ik.h"
+#include "legproto.h"
+#include "node.h"
+#include "param.h"
+#include "proto_log_io.h"
+#include "sim_bus.h"
+#include "simfootfall.h"
+#include "simmaster.h"
+#include "simworld.h"
+
+#define LS_STORE_BYTES 1024u /* parameter store of every node (legreplay uses the same) */
+#define LS_JOINT_RATE  30.0f /* rad/s joint speed limit written to every node */
+#define LS_CONTACT_EPS 0.001 /* m: a foot this close to the ground is down */
+#define LS_PENETRATION 0.002 /* m: deepest foot below the ground before it is an error */
+
+typedef struct ls_leg {
+    node_t node;
+    sim_port_t *port;
+    leg_geom_t geom;
+    bool alive;
+    int last_steps; /* world steps already judged */
+} ls_leg_t;
+
+typedef struct ls {
+    const legsim_opts_t *o;
+    legsim_result_t *res;
+    const prof_t *prof;
+    sim_bus_t bus;
+    gm_t gm;
+    sim_port_t *mport;
+    ls_leg_t legs[PROF_MAX_LEGS];
+    int n;
+    world_t world;
+    bool world_on;
+    uint64_t now_us;
+    /* set-up */
+    int param_expected;
+    int param_ok;
+    int param_bad;
+    char param_err[160];
+    bool started;
+    /* disturbances: faults that take the robot out of its steady state */
+    bool disturbed;   /* something was injected that may legitimately change node states */
+    double calm_from; /* scenario time after which the steady state may count again */
+    bool estopped;
+    /* the current segment */
+    int seg;
+    double height, step_height; /* commanded */
+    gait_t gait;
+    ff_t ff;      /* footfall over the steady window of the segment */
+    ff_t ff_plot; /* footfall plot of the segment's last cycles */
+    plot_footfall_t *plot;
+    bool log_failed;
+} ls_t;
+
+static ls_t ls_state;
+
+static double ls_scen_time(const ls_t *s)
+{
+    return ((double)s->now_us - (double)LEGSIM_SETUP_US) * 1e-6;
+}
+
+static void ls_break(ls_t *s, const char *fmt, ...)
+{
+    if (!s->res->ok) {
+        return; /* keep the first */
+    }
+    s->res->ok = false;
+    char buf[400];
+    va_list ap;
+    va_start(ap, fmt);
+    (void)vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    (void)snprintf(s->res->reason, sizeof s->res->reason, "t=%.3f s: %s", ls_scen_time(s), buf);
+}
+
+/* ---- the bus tap: log, footfall, parameter answers ------------------------------------- */
+
+static void ls_tap(void *user, const proto_frame_t *f, uint64_t t_us)
+{
+    ls_t *s = user;
+    /* hal/sim's tap runs while the frame is still the one in flight: its end time in ns */
+    uint64_t t_ns = s->bus.inflight_end_ns;
+    (void)t_us;
+    if (s->o->log != NULL && !s->log_failed) {
+        proto_log_frame_t lf;
+        proto_log_from_frame(f, t_ns / 1000000000u, (uint32_t)(t_ns % 1000000000u), "can0", &lf);
+        if (proto_log_write(s->o->log, &lf) != 0) {
+            s->log_failed = true;
+        }
+    }
+    double t = (double)t_ns * 1e-9;
+    ff_feed(&s->ff, f, t);
+    if (s->plot != NULL) {
+        ff_feed(&s->ff_plot, f, t);
+    }
+    if ((f->flags & PROTO_FRAME_EXT) != 0u) {
+        return;
+    }
+    uint8_t fc = PROTO_ID_FC(f->id);
+    if (fc == PROTO_FC_PARAM_RESP) {
+        proto_param_resp_t r;
+        if (proto_unpack_param_resp(f, &r) == PROTO_OK && r.op == PROTO_PARAM_WRITE) {
+            if (r.status == PROTO_PST_OK) {
+                s->param_ok++;
+            } else if (s->param_bad++ == 0) {
+                (void)snprintf(s->param_err, sizeof s->param_err,
+                               "node %u refused parameter 0x%04X (status %u)", PROTO_ID_NODE(f->id),
+                               r.index, r.status);
+            }
+        }
+    } else if (fc == PROTO_FC_EMCY) {
+        s->res->emcy_frames++;
+    }
+}
+
+static void ls_node_rx(void *user, const proto_frame_t *f, uint64_t t_us)
+{
+    ls_leg_t *l = user;
+    if (l->alive) {
+        (void)node_on_frame(&l->node, f, t_us);
+    }
+}
+
+/* ---- set-up ----------------------------------------------------------------------------- */
+
+static void ls_geom(const prof_t *p, int i, leg_geom_t *g)
+{
+    leg_geom_default(g);
+    const prof_leg_t *l = &p->legs[i];
+    for (int k = 0; k < 3; k++) {
+        g->hip[k] = (float)l->hip[k];
+    }
+    g->abd_offset = (float)(l->right ? -p->hip_offset : p->hip_offset);
+    g->thigh = (float)p->thigh;
+    g->calf = (float)p->calf;
+    g->knee_dir = LEG_KNEE_BACKWARD;
+}
+
+static bool ls_params(ls_t *s, int i)
+{
+    const prof_t *p = s->prof;
+    const prof_leg_t *l = &p->legs[i];
+    uint8_t node = (uint8_t)prof_node_id(i);
+    double tel = s->o->scen->telemetry_hz;
+    uint32_t ls_ms = (uint32_t)lround(1000.0 / tel);
+    struct {
+        uint16_t index;
+        bool f;
+        double v;
+    } w[] = {
+        {0x0011, false, ls_ms < 1 ? 1 : ls_ms},
+        {0x0040, true, LS_JOINT_RATE},
+        {0x0050, true, l->hip[0]},
+        {0x0051, true, l->hip[1]},
+        {0x0052, true, l->hip[2]},
+        {0x0053, true, l->right ? -p->hip_offset : p->hip_offset},
+        {0x0054, true, p->thigh},
+        {0x0055, true, p->calf},
+        {0x0058, true, l->neutral[0] - l->hip[0]},
+        {0x0059, true, l->neutral[1] - l->hip[1]},
+        {0x005A, true, l->neutral[2] - l->hip[2]},
+        {0x0066, false, 0},
+        {0x0070, true, s->o->duty},
+        {0x0071, false, p->waves},
+        {0x0072, true, p->step_height},
+    };
+    for (size_t k = 0; k < sizeof w / sizeof w[0]; k++) {
+        bool ok = w[k].f ? gm_param_f32(&s->gm, node, w[k].index, (float)w[k].v)
+                         : gm_param_u32(&s->gm, node, w[k].index, (uint32_t)w[k].v);
+        if (!ok) {
+            return false;
+        }
+        s->param_expected++;
+    }
+    return true;
+}
+
+/* ---- segments ----------------------------------------------------------------------------- */
+
+static void ls_seg_close(ls_t *s)
+{
+    if (s->seg < 0) {
+        return;
+    }
+    legsim_seg_t *g = &s->res->segs[s->seg];
+    g->t1 = ls_scen_time(s);
+    if (g->steady_time > 0.0) {
+        g->odo_vx = g->sum_vx / g->steady_time;
+        g->odo_vy = g->sum_vy / g->steady_time;
+        g->odo_wz = g->sum_wz / g->steady_time;
+        g->stable_fraction = g->stable_time / g->steady_time;
+        g->flight_fraction = g->flight_time / g->steady_time;
+    }
+    g->slip_mean = g->steps > 0 ? g->slip_sum / g->steps : 0.0;
+    g->trigger_err = NAN;
+    g->duty_err = NAN;
+    for (int i = 0; i < s->n; i++) {
+        double tr, du;
+        if (!ff_leg_result(&s->ff, i, &tr, &du)) {
+            continue;
+        }
+        double et = fabs(remainder(tr - s->gait.legs[i].trigger, 1.0));
+        double ed = fabs(du - s->gait.legs[i].duty);
+        g->trigger_err = isnan(g->trigger_err) || et > g->trigger_err ? et : g->trigger_err;
+        g->duty_err = isnan(g->duty_err) || ed > g->duty_err ? ed : g->duty_err;
+    }
+    if (s->plot != NULL) {
+        ff_finish(&s->ff_plot);
+        for (int i = 0; i < s->n; i++) {
+            plot_row_t *r = &s->plot->rows[i];
+            (void)snprintf(r->name, sizeof r->name, "%s", s->prof->legs[i].name);
+            double tr = NAN, du = NAN;
+            if (ff_leg_result(&s->ff, i, &tr, &du)) {
+                r->trigger = tr;
+                r->duty = du;
+            } else {
+                r->trigger = r->duty = NAN;
+            }
+        }
+        (void)snprintf(s->plot->title, sizeof s->plot->title,
+                       "%s, %.2f m/s, turn %.2f rad/s (from the log)", gait_name(g->gait), g->vx,
+                       g->yaw_rate);
+        (void)snprintf(s->plot->x_label, sizeof s->plot->x_label, "time (s)");
+        char path[4096];
+        (void)snprintf(path, sizeof path, "%s/footfall-%02d-%s.svg", s->o->svg_dir, s->seg + 1,
+                       gait_name(g->gait));
+        if (!plot_footfall_svg(s->plot, path)) {
+            ls_break(s, "cannot write %s: %s", path, strerror(errno));
+        }
+        free(s->plot);
+        s->plot = NULL;
+    }
+}
+
+static double ls_next_gait_time(const ls_t *s, int ev_index)
+{
+    const scen_t *sc = s->o->scen;
+    for (int k = ev_index + 1; k < sc->n_events; k++) {
+        if (sc->events[k].kind == SCEN_GAIT || sc->events[k].kind == SCEN_END) {
+            return sc->events[k].t;
+        }
+    }
+    return sc->duration;
+}
+
+static bool ls_seg_open(ls_t *s, const scen_event_t *ev, int ev_index)
+{
+    ls_seg_close(s);
+    if (s->seg + 1 >= LEGSIM_MAX_SEGS) {
+        ls_break(s, "more than %d gait segments", LEGSIM_MAX_SEGS);
+        return false;
+    }
+    legsim_seg_t *prev = s->seg >= 0 ? &s->res->segs[s->seg] : NULL;
+    legsim_seg_t *g = &s->res->segs[++s->seg];
+    s->res->n_segs = s->seg + 1;
+    memset(g, 0, sizeof *g);
+    g->gait = ev->gait >= 0 ? ev->gait : (prev != NULL ? prev->gait : 0);
+    gait_t gt;
+    if (gait_lookup((gait_id_t)g->gait, (uint8_t)s->n, (int8_t)s->prof->waves, &gt) != GAIT_OK) {
+        ls_break(s, "line %d: gait %s does not exist for %d legs", ev->line,
+                 gait_name((gait_id_t)g->gait), s->n);
+        return false;
+    }
+    if (s->o->duty > 0.0) {
+        (void)gait_set_duty(&gt, (float)s->o->duty);
+    }
+    s->gait = gt;
+    g->vx = isnan(ev->vx) ? (prev != NULL ? prev->vx : 0.0) : ev->vx;
+    g->vy = isnan(ev->vy) ? (prev != NULL ? prev->vy : 0.0) : ev->vy;
+    g->yaw_rate = isnan(ev->yaw_rate) ? (prev != NULL ? prev->yaw_rate : 0.0) : ev->yaw_rate;
+    bool same_gait = prev != NULL && prev->gait == g->gait;
+    g->period = !isnan(ev->period) ? ev->period : (same_gait ? prev->period : gt.period_s);
+    g->duty = gt.legs[0].duty;
+    if (!isnan(ev->height)) {
+        s->height = ev->height;
+    }
+    if (!isnan(ev->step_height)) {
+        s->step_height = ev->step_height;
+    }
+    g->t0 = ev->t;
+    g->t1 = ls_next_gait_time(s, ev_index);
+    g->steady_from = g->t0 + s->o->settle_cycles * g->period;
+    if (g->steady_from < s->calm_from) {
+        g->steady_from = s->calm_from;
+    }
+    g->margin_min = NAN;
+    g->contact_min = PROF_MAX_LEGS + 1;
+    g->contact_max = -1;
+    gm_set_gait(&s->gm, (uint8_t)g->gait, g->period);
+    if (!gm_set_motion(&s->gm, g->vx, g->vy, g->yaw_rate, s->height, s->step_height)) {
+        ls_break(s, "line %d: the motion command does not fit the MOTION frame", ev->line);
+        return false;
+    }
+    double setup = LEGSIM_SETUP_US * 1e-6;
+    ff_init(&s->ff, s->n, setup + g->steady_from, setup + g->t1, NULL);
+    if (s->o->svg_dir != NULL) {
+        s->plot = calloc(1, sizeof *s->plot);
+        if (s->plot != NULL) {
+            double from = g->t1 - 3.0 * g->period;
+            from = from < g->t0 ? g->t0 : from;
+            ff_init(&s->ff_plot, s->n, setup + from, setup + g->t1, s->plot);
+        }
+    }
+    return true;
+}
+
+/* ---- events ------------------------------------------------------------------------------- */
+
+static void ls_disturb(ls_t *s, double until)
+{
+    s->disturbed = true;
+    double calm = until + s->o->settle_cycles * (s->seg >= 0 ? s->res->segs[s->seg].period : 1.0);
+    if (calm > s->calm_from) {
+        s->calm_from = calm;
+    }
+    if (s->seg >= 0 && s->res->segs[s->seg].steady_from < s->calm_from) {
+        s->res->segs[s->seg].steady_from = s->calm_from;
+    }
+}
+
+static void ls_fault(ls_t *s, const scen_event_t *ev)
+{
+    sim_faults_t fl = s->mport->faults;
+    double t = ev->t;
+    switch (ev->fault) {
+    case SCEN_FAULT_CLEAR:
+        memset(&fl, 0, sizeof fl);
+        sim_bus_set_foreign_load(&s->bus, 0.0);
+        ls_disturb(s, t);
+        break;
+    case SCEN_FAULT_LOSS:
+        fl.loss = ev->value;
+        break;
+    case SCEN_FAULT_JITTER:
+        fl.jitter_us = (uint32_t)lround(ev->value * 1e6);
+        break;
+    case SCEN_FAULT_DUP:
+        fl.duplicate = ev->value;
+        break;
+    case SCEN_FAULT_REORDER:
+        fl.reorder = ev->value;
+        break;
+    case SCEN_FAULT_FOREIGN:
+        sim_bus_set_foreign_load(&s->bus, ev->value);
+        break;
+    case SCEN_FAULT_MASTER_STOP:
+        gm_silence(&s->gm, s->now_us + (uint64_t)llround(ev->value * 1e6));
+        ls_disturb(s, t + ev->value + 1.5); /* the ladder's recovery time */
+        break;
+    case SCEN_FAULT_KILL: {
+        int leg = (int)ev->value;
+        if (leg < s->n) {
+            s->legs[leg].alive = false;
+        }
+        ls_disturb(s, 1e9);
+        break;
+    }
+    }
+    if (ev->fault != SCEN_FAULT_MASTER_STOP && ev->fault != SCEN_FAULT_KILL) {
+        s->disturbed = true;
+        sim_port_set_faults(s->mport, &fl);
+    }
+}
+
+static void ls_event(ls_t *s, const scen_event_t *ev, int index)
+{
+    switch (ev->kind) {
+    case SCEN_GAIT:
+        (void)ls_seg_open(s, ev, index);
+        break;
+    case SCEN_FAULT:
+        ls_fault(s, ev);
+        break;
+    case SCEN_ESTOP:
+        (void)gm_estop(&s->gm, PROTO_ESTOP_OPERATOR);
+        s->estopped = true;
+        ls_disturb(s, 1e9);
+        break;
+    case SCEN_RESET:
+        (void)gm_command(&s->gm, PROTO_NODE_BROADCAST, PROTO_CMD_RESET);
+        ls_disturb(s, ev->t + 1.0);
+        break;
+    case SCEN_STOP:
+        (void)gm_command(&s->gm, PROTO_NODE_BROADCAST, PROTO_CMD_STOP);
+        ls_disturb(s, 1e9);
+        break;
+    case SCEN_START:
+        (void)gm_command(&s->gm, PROTO_NODE_BROADCAST, PROTO_CMD_START);
+        ls_disturb(s, ev->t + 1.0);
+        break;
+    case SCEN_END:
+        break;
+    }
+}
+
+/* ---- the world ------------------------------------------------------------------------------ */
+
+static void ls_world(ls_t *s)
+{
+    double feet[PROF_MAX_LEGS][3];
+    for (int i = 0; i < s->n; i++) {
+        float f[3];
+        (void)leg_fk(&s->legs[i].geom, s->legs[i].port->stats.joint_pos, f);
+        for (int k = 0; k < 3; k++) {
+            feet[i][k] = f[k];
+        }
+    }
+    double t = ls_scen_time(s);
+    world_t *w = &s->world;
+    if (!s->world_on) {
+        world_init(w, s->n, s->height, LS_CONTACT_EPS);
+        s->world_on = true;
+    }
+    double x0 = w->x, y0 = w->y;
+    if (!world_step(w, t, (const double(*)[3])feet)) {
+        ls_break(s, "a foot position is not finite");
+        return;
+    }
+    if (w->penetration > LS_PENETRATION) {
+        ls_break(s, "a foot is %.1f mm below the ground", w->penetration * 1e3);
+    }
+    if (s->seg < 0) {
+        return;
+    }
+    legsim_seg_t *g = &s->res->segs[s->seg];
+    g->distance += hypot(w->x - x0, w->y - y0);
+    bool steady = t >= g->steady_from;
+    double dt = (double)node_tick_period_us(&s->legs[0].node) * 1e-6;
+    for (int i = 0; i < s->n; i++) {
+        world_leg_t *wl = &w->legs[i];
+        ls_leg_t *l = &s->legs[i];
+        if (wl->steps == l->last_steps) {
+            continue;
+        }
+        l->last_steps = wl->steps;
+        double slip = wl->last_step_slip;
+        if (slip > g->slip_max_all) {
+            g->slip_max_all = slip;
+        }
+        if (steady && wl->support_start >= g->steady_from) {
+            g->steps++;
+            g->slip_sum += slip;
+            if (slip > g->slip_max) {
+                g->slip_max = slip;
+            }
+            if (slip > s->o->max_slip) {
+                ls_break(s, "leg %s (node %d) slipped %.3f mm in a support stage (limit %.3f mm)",
+                         s->prof->legs[i].name, prof_node_id(i), slip * 1e3, s->o->max_slip * 1e3);
+            }
+        }
+    }
+    if (steady) {
+        g->steady_time += dt;
+        g->sum_vx += w->vx * dt;
+        g->sum_vy += w->vy * dt;
+        g->sum_wz += w->wz * dt;
+        if (w->in_contact < g->contact_min) {
+            g->contact_min = w->in_contact;
+        }
+        if (w->in_contact > g->contact_max) {
+            g->contact_max = w->in_contact;
+        }
+        if (w->in_contact == 0) {
+            g->flight_time += dt;
+        }
+        if (g->duty >= 0.5 && s->n >= 4) {
+            if (isnan(g->margin_min) || w->margin < g->margin_min) {
+                g->margin_min = w->margin;
+            }
+            if (w->margin > 0.0) {
+                g->stable_time += dt;
+            }
+        }
+    }
+}
+
+static void ls_check_nodes(ls_t *s)
+{
+    for (int i = 0; i < s->n; i++) {
+        ls_leg_t *l = &s->legs[i];
+        node_status_t st;
+        node_get_status(&l->node, &st);
+        float step = l->port->stats.max_joint_step;
+        if (step > s->res->max_joint_step) {
+            s->res->max_joint_step = step;
+        }
+        /* the node limits every joint to LS_JOINT_RATE; more is an output jump */
+        double bound = LS_JOINT_RATE * (double)node_tick_period_us(&l->node) * 1e-6 * 1.01 + 1e-6;
+        if (s->world_on && step > bound) {
+            ls_break(s, "leg %s (node %d): a joint jumped %.4f rad in one tick (bound %.4f)",
+                     s->prof->legs[i].name, prof_node_id(i), step, bound);
+        }
+        if (s->seg >= 0 && (st.flags & NODE_FLAG_TRANSITION) != 0u) {
+            legsim_seg_t *g = &s->res->segs[s->seg];
+            double t = ls_scen_time(s) + s->o->settle_cycles * g->period;
+            if (t > g->steady_from && t < g->t1) {
+                g->steady_from = t;
+            }
+        }
+        if (!s->disturbed && s->world_on &&
+            (st.state == NODE_FAULT || st.state == NODE_ESTOP || st.state == NODE_SAFE)) {
+            ls_break(s, "leg %s (node %d) entered state %d with no fault injected (error 0x%04X)",
+                     s->prof->legs[i].name, prof_node_id(i), (int)st.state, st.error);
+        }
+        s->res->final_state[i] = (int)st.state;
+    }
+}
+
+/* A set-up failure: the reason, no invariant judged. */
+static void ls_fail(legsim_result_t *res, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    (void)vsnprintf(res->reason, sizeof res->reason, fmt, ap);
+    va_end(ap);
+    res->ok = false;
+}
+
+/* ---- the run ------------------------------------------------------------------------------ */
+
+void legsim_opts_default(legsim_opts_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->max_slip = 0.001;
+    o->settle_cycles = 2.0;
+}
+
+int legsim_run(const legsim_opts_t *o, legsim_result_t *res)
+{
+    ls_t *s = &ls_state;
+    memset(s, 0, sizeof *s);
+    memset(res, 0, sizeof *res);
+    res->ok = true;
+    s->o = o;
+    s->res = res;
+    s->prof = o->prof;
+    s->n = o->prof->n_legs;
+    s->seg = -1;
+    s->height = o->prof->height;
+    s->step_height = o->prof->step_height;
+    const scen_t *sc = o->scen;
+    if (s->n + 1 > (int)SIM_MAX_PORTS) {
+        ls_fail(res, "%d legs and a master need more than the bus's %u ports", s->n, SIM_MAX_PORTS);
+        return 2;
+    }
+    sim_bus_init(&s->bus, 1000000u, SIM_BITS_EXACT, sc->seed);
+    sim_bus_set_tap(&s->bus, ls_tap, s);
+    s->mport = sim_bus_attach(&s->bus, NULL, NULL, 0);
+    gm_init(&s->gm, sc->clock_hz, sc->clock_hz / 2.0);
+    hal_t mhal = sim_port_hal(s->mport);
+    uint32_t tick_us = (uint32_t)lround(1e6 / sc->tick_hz);
+    for (int i = 0; i < s->n; i++) {
+        ls_leg_t *l = &s->legs[i];
+        l->alive = true;
+        l->port = sim_bus_attach(&s->bus, ls_node_rx, l, LS_STORE_BYTES);
+        ls_geom(s->prof, i, &l->geom);
+        node_config_t cfg;
+        node_config_default(&cfg, (uint8_t)prof_node_id(i), (uint8_t)i, (uint8_t)s->n);
+        cfg.tick_us = tick_us;
+        hal_t h = sim_port_hal(l->port);
+        if (node_init(&l->node, &h, &cfg, 0) != HAL_OK) {
+            ls_fail(res, "node %d refused its configuration", prof_node_id(i));
+            return 2;
+        }
+        if (!ls_params(s, i)) {
+            ls_fail(res, "master queue full");
+            return 2;
+        }
+    }
+    ff_init(&s->ff, s->n, 0.0, 0.0, NULL);
+    uint64_t end_us = LEGSIM_SETUP_US + (uint64_t)llround(sc->duration * 1e6);
+    int next_ev = 0;
+    int rc = 0;
+    for (uint64_t k = 0;; k++) {
+        s->now_us = k * tick_us;
+        if (s->now_us > end_us) {
+            break;
+        }
+        sim_bus_run_until(&s->bus, s->now_us);
+        if (!s->started && s->param_ok + s->param_bad == s->param_expected) {
+            if (s->param_bad > 0) {
+                ls_fail(res, "set-up: %s", s->param_err);
+                rc = 2;
+                break;
+            }
+            (void)gm_command(&s->gm, PROTO_NODE_BROADCAST, PROTO_CMD_START);
+            s->started = true;
+        }
+        if (s->now_us == LEGSIM_SETUP_US) {
+            if (!s->started) {
+                ls_fail(res, "set-up: %d of %d parameter writes answered in %.1f s",
+                        s->param_ok + s->param_bad, s->param_expected, LEGSIM_SETUP_US * 1e-6);
+                rc = 2;
+                break;
+            }
+            for (int i = 0; i < s->n; i++) {
+                node_status_t st;
+                node_get_status(&s->legs[i].node, &st);
+                if (st.state != NODE_STANDING) {
+                    ls_fail(res,
+                            "set-up: node %d is in state %d, not STANDING, after START "
+                            "(error 0x%04X)",
+                            prof_node_id(i), (int)st.state, st.error);
+                    rc = 2;
+                }
+            }
+            if (rc != 0) {
+                break;
+            }
+        }
+        if (s->now_us >= LEGSIM_SETUP_US) {
+            double t = ls_scen_time(s);
+            while (next_ev < sc->n_events && sc->events[next_ev].t <= t + 1e-9) {
+                ls_event(s, &sc->events[next_ev], next_ev);
+                next_ev++;
+            }
+        }
+        proto_frame_t out[16];
+        int nf = gm_poll(&s->gm, s->now_us, out, 16);
+        for (int i = 0; i < nf; i++) {
+            if (mhal.ops->can_send(mhal.ctx, &out[i]) != HAL_OK) {
+                res->tx_refused++;
+            }
+        }
+        for (int i = 0; i < s->n; i++) {
+            if (s->legs[i].alive) {
+                node_tick(&s->legs[i].node, s->now_us);
+            }
+        }
+        if (s->now_us >= LEGSIM_SETUP_US) {
+            ls_world(s);
+            ls_check_nodes(s);
+        }
+        if (!res->ok) {
+            rc = 1;
+            break;
+        }
+        if (s->log_failed) {
+            ls_fail(res, "writing the log failed");
+            rc = 1;
+            break;
+        }
+    }
+    ls_seg_close(s);
+    free(s->plot);
+    s->plot = NULL;
+    if (rc == 0 && !res->ok) {
+        rc = 1;
+    }
+    res->frames = s->bus.frames_total;
+    res->bus_load = sim_bus_load(&s->bus);
+    for (unsigned i = 0; i < SIM_MAX_PORTS; i++) {
+        res->tx_refused += s->bus.port[i].stats.tx_full;
+    }
+    res->x = s->world.x;
+    res->y = s->world.y;
+    res->yaw = s->world.yaw;
+    res->penetration = s->world.penetration;
+    res->sim_time = (double)s->now_us * 1e-6;
+    return rc;
+}
+
+static const char *ls_state_name(int st)
+{
+    static const char *const names[] = {"INIT", "PREOP", "STANDING", "WALKING",
+                                        "SAFE", "FAULT", "ESTOP"};
+    return st >= 0 && st < 7 ? names[st] : "?";
+}
+
+void legsim_print_metrics(FILE *out, const legsim_opts_t *o, const legsim_result_t *res)
+{
+    const prof_t *p = o->prof;
+    fprintf(out, "robot %s, %d legs; %.3f s simulated; %u frames on the bus, load %.1f %%\n",
+            p->name, p->n_legs, res->sim_time, res->frames, res->bus_load * 100.0);
+    for (int i = 0; i < res->n_segs; i++) {
+        const legsim_seg_t *g = &res->segs[i];
+        fprintf(out,
+                "\n[%d] %s  %.2f..%.2f s  cmd vx %.3f vy %.3f yaw %.3f  period %.3f s  duty "
+                "%.2f\n",
+                i + 1, gait_name((gait_id_t)g->gait), g->t0, g->t1, g->vx, g->vy, g->yaw_rate,
+                g->period, g->duty);
+        if (g->steady_time <= 0.0) {
+            fprintf(out, "    no steady state (shorter than the settling time)\n");
+            continue;
+        }
+        fprintf(out,
+                "    steady from %.2f s: %d steps, slip per step max %.4f mm mean %.4f mm "
+                "(every step of the segment: max %.4f mm)\n",
+                g->steady_from, g->steps, g->slip_max * 1e3, g->slip_mean * 1e3,
+                g->slip_max_all * 1e3);
+        fprintf(out, "    odometry vx %.3f vy %.3f yaw %.3f; path %.3f m\n", g->odo_vx, g->odo_vy,
+                g->odo_wz, g->distance);
+        fprintf(out, "    feet down %d..%d, flight %.1f %% of the time", g->contact_min,
+                g->contact_max, g->flight_fraction * 100.0);
+        if (!isnan(g->margin_min)) {
+            fprintf(out, "; static margin min %.1f mm, statically stable %.1f %%",
+                    g->margin_min * 1e3, g->stable_fraction * 100.0);
+        }
+        fprintf(out, "\n");
+        if (!isnan(g->trigger_err)) {
+            fprintf(out,
+                    "    footfall from LEG_STATE: triggers within %.3f, duties within %.3f of the "
+                    "gait\n",
+                    g->trigger_err, g->duty_err);
+        }
+    }
+    fprintf(out,
+            "\nbody at x %.3f m y %.3f m yaw %.3f rad; largest joint step %.4f rad/tick; "
+            "deepest foot %.2f mm; %u EMCY frames; %u frames refused by a full queue\n",
+            res->x, res->y, res->yaw, res->max_joint_step, res->penetration * 1e3, res->emcy_frames,
+            res->tx_refused);
+    fprintf(out, "node states:");
+    for (int i = 0; i < p->n_legs; i++) {
+        fprintf(out, " %s=%s", p->legs[i].name, ls_state_name(res->final_state[i]));
+    }
+    fprintf(out, "\nresult: %s%s\n",
+            res->ok ? "ok, every invariant held" : "FAILED: ", res->ok ? "" : res->reason);
+}

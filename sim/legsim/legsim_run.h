@@ -1,0 +1,83 @@
+/* The whole-robot simulation behind legsim: a gait master and one real leg node per leg on
+ * the in-memory bus of hal/sim, and the kinematic world that carries the body on the feet.
+ * The CLI (legsim.c) and the tests call legsim_run. */
+#ifndef LEGSIM_RUN_H
+#define LEGSIM_RUN_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "simprofile.h"
+#include "simscen.h"
+
+#define LEGSIM_MAX_SEGS 64
+
+/* The scenario's time 0 is this long after the nodes were initialised: the master uses the
+ * time to write each node's parameters and start it (see sim/legsim/README.md). */
+#define LEGSIM_SETUP_US 500000u
+
+typedef struct legsim_opts {
+    const scen_t *scen;
+    const prof_t *prof;
+    FILE *log;            /* candump log of the bus (NULL: none) */
+    const char *svg_dir;  /* footfall SVG per gait segment into this folder (NULL: none) */
+    double max_slip;      /* invariant: support-foot slip per step in steady state, m */
+    double settle_cycles; /* gait cycles after a change before the steady state counts */
+    double duty;          /* duty override for every gait (0 = the gait's default) */
+    bool quiet;           /* no progress messages on stderr */
+} legsim_opts_t;
+
+/* Figures of one gait segment (between two gait/motion events). */
+typedef struct legsim_seg {
+    int gait;
+    double t0, t1;             /* scenario time, s */
+    double steady_from;        /* scenario time the steady state starts, s */
+    double vx, vy, yaw_rate;   /* commanded */
+    double period, duty;       /* gait period (s) and duty factor in use */
+    int steps;                 /* finished supports in the steady state, all legs */
+    double slip_max;           /* largest slip of a steady step, m */
+    double slip_mean;          /* mean slip per steady step, m */
+    double slip_max_all;       /* largest slip of any step of the segment, m */
+    double odo_vx, odo_vy, odo_wz; /* mean body velocity in the steady state (odometry) */
+    double distance;           /* path length of the body over the segment, m */
+    double margin_min;         /* smallest static stability margin (walking gaits), m; NaN */
+    double stable_fraction;    /* share of steady time with a positive margin (walking) */
+    int contact_min, contact_max;
+    double flight_fraction;    /* share of steady time with no foot down */
+    double trigger_err;        /* largest |measured - gait| trigger over the legs (log) */
+    double duty_err;           /* largest |measured - gait| duty */
+    double steady_time;        /* s */
+    double sum_vx, sum_vy, sum_wz; /* private: integrals for the odometry means */
+    double stable_time, flight_time;
+    double slip_sum;
+} legsim_seg_t;
+
+typedef struct legsim_result {
+    bool ok;               /* no invariant broke */
+    char reason[512];      /* the first broken invariant */
+    int n_segs;
+    legsim_seg_t segs[LEGSIM_MAX_SEGS];
+    uint32_t frames;       /* frames on the bus */
+    double bus_load;       /* share of bus time used */
+    uint32_t tx_refused;   /* can_send calls the bus refused (queue full), all ports */
+    double x, y, yaw;      /* final body pose in the world */
+    double max_joint_step; /* largest joint change in one tick, rad */
+    double penetration;    /* deepest foot below the ground, m */
+    int final_state[PROF_MAX_LEGS];
+    uint32_t emcy_frames;
+    double sim_time;       /* s of simulated time */
+} legsim_result_t;
+
+/* Defaults: 1 mm slip, 2 settle cycles, no log, no SVGs. */
+void legsim_opts_default(legsim_opts_t *o);
+
+/* Runs the scenario. Returns 0 when it ran to the end with every invariant kept, 1 when an
+ * invariant broke (res->reason says which, when and where), 2 when the set-up failed (a
+ * parameter refused, a node not starting, a gait the robot has no legs for: res->reason). */
+int legsim_run(const legsim_opts_t *o, legsim_result_t *res);
+
+/* Prints the metrics summary, one block per gait segment. */
+void legsim_print_metrics(FILE *out, const legsim_opts_t *o, const legsim_result_t *res);
+
+#endif

@@ -12,7 +12,7 @@ void gm_init(gm_t *m, double clock_hz, double motion_hz)
     m->motion_period_us = (uint32_t)llround(1e6 / motion_hz);
     m->mode = PROTO_CLOCK_HOLD;
     m->gait = PROTO_GAIT_STAND;
-    m->oneoff_per_poll = 4;
+    m->oneoff_per_poll = 2;
 }
 
 void gm_set_gait(gm_t *m, uint8_t gait, double period_s)

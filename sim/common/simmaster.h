@@ -28,7 +28,7 @@ typedef struct gm {
     int n_queued;
     proto_frame_t queue[GM_QUEUE];
     uint32_t sent;
-    uint8_t param_seq; /* PARAM_REQ sequence numbers */
+    uint8_t param_seq;   /* PARAM_REQ sequence numbers */
     int oneoff_per_poll; /* one-off frames sent per gm_poll at most (the TX queue is short) */
 } gm_t;
 

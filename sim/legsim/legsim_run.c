@@ -150,41 +150,59 @@ static void ls_geom(const prof_t *p, int i, leg_geom_t *g)
     g->abd_offset = (float)(l->right ? -p->hip_offset : p->hip_offset);
     g->thigh = (float)p->thigh;
     g->calf = (float)p->calf;
-    g->knee_dir = LEG_KNEE_BACKWARD;
 }
 
-static bool ls_params(ls_t *s, int i)
+/* Index of a node parameter by its name in the node's table (robust to renumbering). */
+static int ls_param_index(const char *name)
+{
+    for (size_t i = 0; i < param_count(); i++) {
+        const param_desc_t *d = param_at(i);
+        if (strcmp(d->name, name) == 0) {
+            return d->index;
+        }
+    }
+    return -1;
+}
+
+static bool ls_params(ls_t *s, int i, char *err, size_t err_len)
 {
     const prof_t *p = s->prof;
     const prof_leg_t *l = &p->legs[i];
     uint8_t node = (uint8_t)prof_node_id(i);
     double tel = s->o->scen->telemetry_hz;
-    uint32_t ls_ms = (uint32_t)lround(1000.0 / tel);
+    long ls_ms = lround(1000.0 / tel);
     struct {
-        uint16_t index;
-        bool f;
+        const char *name;
         double v;
     } w[] = {
-        {0x0011, false, ls_ms < 1 ? 1 : ls_ms},
-        {0x0040, true, LS_JOINT_RATE},
-        {0x0050, true, l->hip[0]},
-        {0x0051, true, l->hip[1]},
-        {0x0052, true, l->hip[2]},
-        {0x0053, true, l->right ? -p->hip_offset : p->hip_offset},
-        {0x0054, true, p->thigh},
-        {0x0055, true, p->calf},
-        {0x0058, true, l->neutral[0] - l->hip[0]},
-        {0x0059, true, l->neutral[1] - l->hip[1]},
-        {0x005A, true, l->neutral[2] - l->hip[2]},
-        {0x0066, false, 0},
-        {0x0070, true, s->o->duty},
-        {0x0071, false, p->waves},
-        {0x0072, true, p->step_height},
+        {"leg_state_ms", (double)(ls_ms < 1 ? 1 : ls_ms)},
+        {"joint_rate_max", LS_JOINT_RATE},
+        {"neutral_speed", 0.5},
+        {"hip_x", l->hip[0]},
+        {"hip_y", l->hip[1]},
+        {"hip_z", l->hip[2]},
+        {"abd_offset", l->right ? -p->hip_offset : p->hip_offset},
+        {"thigh", p->thigh},
+        {"calf", p->calf},
+        {"neutral_x", l->neutral[0]},
+        {"neutral_y", l->neutral[1]},
+        {"body_height", p->height},
+        {"duty", s->o->duty},
+        {"waves", p->waves},
+        {"step_height", p->step_height},
     };
     for (size_t k = 0; k < sizeof w / sizeof w[0]; k++) {
-        bool ok = w[k].f ? gm_param_f32(&s->gm, node, w[k].index, (float)w[k].v)
-                         : gm_param_u32(&s->gm, node, w[k].index, (uint32_t)w[k].v);
+        int idx = ls_param_index(w[k].name);
+        if (idx < 0) {
+            (void)snprintf(err, err_len, "the node has no parameter '%s'", w[k].name);
+            return false;
+        }
+        const param_desc_t *d = param_find((uint16_t)idx);
+        bool ok = d->type == PROTO_PTYPE_F32
+                      ? gm_param_f32(&s->gm, node, (uint16_t)idx, (float)w[k].v)
+                      : gm_param_u32(&s->gm, node, (uint16_t)idx, (uint32_t)lround(w[k].v));
         if (!ok) {
+            (void)snprintf(err, err_len, "the master's queue is full");
             return false;
         }
         s->param_expected++;
@@ -423,6 +441,13 @@ static void ls_world(ls_t *s)
         }
     }
     double t = ls_scen_time(s);
+    if (getenv("LEGSIM_DEBUG") != NULL && s->now_us % 100000u == 0u) {
+        node_status_t st;
+        node_get_status(&s->legs[0].node, &st);
+        fprintf(stderr, "t %.3f fk %.4f %.4f %.4f node %.4f %.4f %.4f q %.3f %.3f %.3f\n", t,
+                feet[0][0], feet[0][1], feet[0][2], st.foot[0], st.foot[1], st.foot[2],
+                st.joint_cmd[0], st.joint_cmd[1], st.joint_cmd[2]);
+    }
     world_t *w = &s->world;
     if (!s->world_on) {
         world_init(w, s->n, s->height, LS_CONTACT_EPS);
@@ -579,8 +604,9 @@ int legsim_run(const legsim_opts_t *o, legsim_result_t *res)
             ls_fail(res, "node %d refused its configuration", prof_node_id(i));
             return 2;
         }
-        if (!ls_params(s, i)) {
-            ls_fail(res, "master queue full");
+        char err[160];
+        if (!ls_params(s, i, err, sizeof err)) {
+            ls_fail(res, "set-up: %s", err);
             return 2;
         }
     }

@@ -15,7 +15,7 @@
 
 /* The scenario's time 0 is this long after the nodes were initialised: the master uses the
  * time to write each node's parameters and start it (see sim/legsim/README.md). */
-#define LEGSIM_SETUP_US 500000u
+#define LEGSIM_SETUP_US 1000000u
 
 typedef struct legsim_opts {
     const scen_t *scen;
@@ -31,31 +31,31 @@ typedef struct legsim_opts {
 /* Figures of one gait segment (between two gait/motion events). */
 typedef struct legsim_seg {
     int gait;
-    double t0, t1;             /* scenario time, s */
-    double steady_from;        /* scenario time the steady state starts, s */
-    double vx, vy, yaw_rate;   /* commanded */
-    double period, duty;       /* gait period (s) and duty factor in use */
-    int steps;                 /* finished supports in the steady state, all legs */
-    double slip_max;           /* largest slip of a steady step, m */
-    double slip_mean;          /* mean slip per steady step, m */
-    double slip_max_all;       /* largest slip of any step of the segment, m */
+    double t0, t1;                 /* scenario time, s */
+    double steady_from;            /* scenario time the steady state starts, s */
+    double vx, vy, yaw_rate;       /* commanded */
+    double period, duty;           /* gait period (s) and duty factor in use */
+    int steps;                     /* finished supports in the steady state, all legs */
+    double slip_max;               /* largest slip of a steady step, m */
+    double slip_mean;              /* mean slip per steady step, m */
+    double slip_max_all;           /* largest slip of any step of the segment, m */
     double odo_vx, odo_vy, odo_wz; /* mean body velocity in the steady state (odometry) */
-    double distance;           /* path length of the body over the segment, m */
-    double margin_min;         /* smallest static stability margin (walking gaits), m; NaN */
-    double stable_fraction;    /* share of steady time with a positive margin (walking) */
+    double distance;               /* path length of the body over the segment, m */
+    double margin_min;             /* smallest static stability margin (walking gaits), m; NaN */
+    double stable_fraction;        /* share of steady time with a positive margin (walking) */
     int contact_min, contact_max;
-    double flight_fraction;    /* share of steady time with no foot down */
-    double trigger_err;        /* largest |measured - gait| trigger over the legs (log) */
-    double duty_err;           /* largest |measured - gait| duty */
-    double steady_time;        /* s */
+    double flight_fraction;        /* share of steady time with no foot down */
+    double trigger_err;            /* largest |measured - gait| trigger over the legs (log) */
+    double duty_err;               /* largest |measured - gait| duty */
+    double steady_time;            /* s */
     double sum_vx, sum_vy, sum_wz; /* private: integrals for the odometry means */
     double stable_time, flight_time;
     double slip_sum;
 } legsim_seg_t;
 
 typedef struct legsim_result {
-    bool ok;               /* no invariant broke */
-    char reason[512];      /* the first broken invariant */
+    bool ok;          /* no invariant broke */
+    char reason[512]; /* the first broken invariant */
     int n_segs;
     legsim_seg_t segs[LEGSIM_MAX_SEGS];
     uint32_t frames;       /* frames on the bus */
@@ -66,7 +66,7 @@ typedef struct legsim_result {
     double penetration;    /* deepest foot below the ground, m */
     int final_state[PROF_MAX_LEGS];
     uint32_t emcy_frames;
-    double sim_time;       /* s of simulated time */
+    double sim_time; /* s of simulated time */
 } legsim_result_t;
 
 /* Defaults: 1 mm slip, 2 settle cycles, no log, no SVGs. */

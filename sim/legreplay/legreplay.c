@@ -1,0 +1,232 @@
+/* legreplay: replays a candump log into one leg node in virtual time and writes the frames the
+ * node sends; --expect compares them with a recording. See sim/legreplay/README.md. */
+#include <errno.h>
+#include <getopt.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "replay_run.h"
+#include "simprofile.h"
+
+#ifndef LEG_VERSION
+#define LEG_VERSION "0"
+#endif
+
+enum { EXIT_DIFFER = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: legreplay --node ID [options] LOG\n"
+            "\n"
+            "Feeds the candump LOG ('-' = stdin) into one leg node in virtual time taken from\n"
+            "the log's timestamps and writes the frames the node sends as a candump log.\n"
+            "Frames the node itself sent in the recording are not fed back (they are what the\n"
+            "replay reproduces).\n"
+            "\n"
+            "  -n, --node ID          node id, 1..127 (required)\n"
+            "  -r, --robot NAME       robot profile giving the leg count (%s)\n"
+            "      --legs N           leg count (default: the profile's, else 4)\n"
+            "      --leg-index I      place of the leg in the gait order (default ID - 1)\n"
+            "      --tick-us US       control tick of the node (default 1000)\n"
+            "      --start S          time on the log's clock at which the node was\n"
+            "                         initialised, seconds (default 0, as in legsim logs)\n"
+            "      --store-bytes N    size of the erased parameter store (default 1024)\n"
+            "  -o, --output FILE      output log (default: stdout)\n"
+            "  -x, --expect FILE      compare the output with the frames this node sent in FILE\n"
+            "                         and report the first difference with line numbers\n"
+            "  -t, --tolerance S      timing tolerance of the comparison, seconds (default\n"
+            "                         0.01: a recording stamps frames when they leave the\n"
+            "                         bus, the replay when the node sends them)\n"
+            "      --progress         progress bar on stderr (default: when it is a terminal)\n"
+            "      --no-progress      no progress bar\n"
+            "  -h, --help             this text\n"
+            "  -V, --version          version\n"
+            "\n"
+            "Parameters written over the bus (PARAM_REQ in the log) reach the node as in the\n"
+            "recording. Same input, same options: byte-identical output.\n"
+            "Exit status: 0 done (and equal to --expect); 1 the output differs from --expect;\n"
+            "2 bad usage; 3 input/output error or a bad log line (file:line:column: reason).\n",
+            prof_names());
+}
+
+static bool num(const char *s, double lo, double hi, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno != 0 || !isfinite(v) || v < lo || v > hi) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"node", required_argument, NULL, 'n'},
+        {"robot", required_argument, NULL, 'r'},
+        {"legs", required_argument, NULL, 'L'},
+        {"leg-index", required_argument, NULL, 'I'},
+        {"tick-us", required_argument, NULL, 'K'},
+        {"start", required_argument, NULL, 'S'},
+        {"store-bytes", required_argument, NULL, 'B'},
+        {"output", required_argument, NULL, 'o'},
+        {"expect", required_argument, NULL, 'x'},
+        {"tolerance", required_argument, NULL, 't'},
+        {"progress", no_argument, NULL, 'P'},
+        {"no-progress", no_argument, NULL, 'Q'},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
+    };
+    double node = 0, legs = 0, leg_index = -1, tick = 1000, start = 0, store = 1024, tol = 0.01;
+    const char *robot = NULL, *output = NULL, *expect = NULL;
+    int progress = -1;
+    int c;
+    while ((c = getopt_long(argc, argv, "n:r:o:x:t:hV", opts, NULL)) != -1) {
+        bool ok = true;
+        switch (c) {
+        case 'n':
+            ok = num(optarg, 1, 127, &node) && node == floor(node);
+            break;
+        case 'r':
+            robot = optarg;
+            break;
+        case 'L':
+            ok = num(optarg, 1, PROF_MAX_LEGS, &legs) && legs == floor(legs);
+            break;
+        case 'I':
+            ok = num(optarg, 0, PROF_MAX_LEGS - 1, &leg_index) && leg_index == floor(leg_index);
+            break;
+        case 'K':
+            ok = num(optarg, 100, 20000, &tick) && tick == floor(tick);
+            break;
+        case 'S':
+            ok = num(optarg, 0, 1e10, &start);
+            break;
+        case 'B':
+            ok = num(optarg, 0, 1024, &store) && store == floor(store);
+            break;
+        case 'o':
+            output = optarg;
+            break;
+        case 'x':
+            expect = optarg;
+            break;
+        case 't':
+            ok = num(optarg, 0, 1000, &tol);
+            break;
+        case 'P':
+            progress = 1;
+            break;
+        case 'Q':
+            progress = 0;
+            break;
+        case 'h':
+            usage(stdout);
+            return 0;
+        case 'V':
+            printf("legreplay (legnode) %s\n", LEG_VERSION);
+            return 0;
+        default:
+            usage(stderr);
+            return EXIT_USAGE;
+        }
+        if (!ok) {
+            fprintf(stderr, "legreplay: bad value '%s'\n", optarg);
+            return EXIT_USAGE;
+        }
+    }
+    if (node == 0 || argc - optind != 1) {
+        fprintf(stderr, "legreplay: give --node ID and one LOG (see --help)\n");
+        return EXIT_USAGE;
+    }
+    if (legs == 0) {
+        prof_t p;
+        if (robot != NULL && !prof_build(&p, robot, 0, 0)) {
+            fprintf(stderr, "legreplay: unknown robot '%s' (%s)\n", robot, prof_names());
+            return EXIT_USAGE;
+        }
+        legs = robot != NULL ? p.n_legs : 4;
+    }
+    if (leg_index < 0) {
+        leg_index = node - 1;
+    }
+    if (leg_index >= legs) {
+        fprintf(stderr, "legreplay: leg index %g is not below the leg count %g\n", leg_index, legs);
+        return EXIT_USAGE;
+    }
+    const char *in_name = argv[optind];
+    FILE *in = strcmp(in_name, "-") == 0 ? stdin : fopen(in_name, "r");
+    if (in == NULL) {
+        fprintf(stderr, "legreplay: %s: %s\n", in_name, strerror(errno));
+        return EXIT_IO;
+    }
+    rr_opts_t o;
+    rr_opts_default(&o, (uint8_t)node, (uint8_t)legs);
+    o.leg_index = (uint8_t)leg_index;
+    o.tick_us = (uint32_t)tick;
+    o.start_ns = (uint64_t)llround(start * 1e9);
+    o.store_bytes = (size_t)store;
+    o.progress = progress < 0 ? isatty(STDERR_FILENO) != 0 : progress == 1;
+    struct stat sb;
+    if (fstat(fileno(in), &sb) == 0 && S_ISREG(sb.st_mode)) {
+        o.total_bytes = (uint64_t)sb.st_size;
+    }
+    /* with --expect and no --output the output goes to a temporary file to compare */
+    FILE *out = NULL;
+    if (output != NULL) {
+        out = fopen(output, expect != NULL ? "w+" : "w");
+    } else if (expect != NULL) {
+        out = tmpfile();
+    } else {
+        out = stdout;
+    }
+    if (out == NULL) {
+        fprintf(stderr, "legreplay: %s: %s\n", output != NULL ? output : "temporary file",
+                strerror(errno));
+        return EXIT_IO;
+    }
+    static char outbuf[1 << 16];
+    (void)setvbuf(out, outbuf, _IOFBF, sizeof outbuf);
+    rr_stats_t st;
+    int rc = rr_run(&o, in, in_name, out, &st);
+    if (in != stdin) {
+        (void)fclose(in);
+    }
+    if (rc != 0) {
+        fprintf(stderr, "legreplay: %s\n", st.err);
+        return EXIT_IO;
+    }
+    int status = 0;
+    if (expect != NULL) {
+        FILE *ex = fopen(expect, "r");
+        if (ex == NULL) {
+            fprintf(stderr, "legreplay: %s: %s\n", expect, strerror(errno));
+            return EXIT_IO;
+        }
+        rewind(out);
+        char msg[1024];
+        int cr = rr_compare(ex, expect, out, output != NULL ? output : "(replay output)",
+                            (uint8_t)node, (uint64_t)llround(tol * 1e9), msg, sizeof msg);
+        (void)fclose(ex);
+        if (cr == 0) {
+            fprintf(stderr, "legreplay: %s\n", msg);
+        } else {
+            fprintf(stderr, "legreplay: %s\n", msg);
+            status = cr < 0 ? EXIT_IO : EXIT_DIFFER;
+        }
+    }
+    if (out != stdout && fclose(out) != 0) {
+        fprintf(stderr, "legreplay: writing the output failed: %s\n", strerror(errno));
+        return EXIT_IO;
+    }
+    return status;
+}

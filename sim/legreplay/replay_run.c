@@ -1,0 +1,259 @@
+/* Replay. The delivery rule is legsim's: before the tick at time T the node receives every
+ * frame whose end-of-frame time is at or before T, with that time (in microseconds) as its
+ * reception time. Nothing else is needed to reproduce the simulated node exactly, because the
+ * node core is a pure function of its inputs and their times. */
+#include "replay_run.h"
+
+#include <inttypes.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "legproto.h"
+#include "node.h"
+#include "proto_log_io.h"
+#include "replay_port.h"
+
+typedef struct rr_ctx {
+    FILE *out;
+    const char *iface;
+    uint64_t frames_out;
+    bool write_failed;
+} rr_ctx_t;
+
+void rr_opts_default(rr_opts_t *o, uint8_t node_id, uint8_t leg_count)
+{
+    memset(o, 0, sizeof *o);
+    o->node_id = node_id;
+    o->leg_index = (uint8_t)(node_id > 0 ? node_id - 1 : 0);
+    o->leg_count = leg_count;
+    o->tick_us = 1000u;
+    o->store_bytes = 1024u;
+    o->iface = "can0";
+}
+
+bool rr_frame_is_from(const proto_frame_t *f, uint8_t node)
+{
+    if ((f->flags & (PROTO_FRAME_EXT | PROTO_FRAME_RTR | PROTO_FRAME_ERR)) != 0u ||
+        PROTO_ID_NODE(f->id) != node) {
+        return false;
+    }
+    switch (PROTO_ID_FC(f->id)) {
+    case PROTO_FC_ESTOP:
+    case PROTO_FC_EMCY:
+    case PROTO_FC_LEG_STATE:
+    case PROTO_FC_FOOT:
+    case PROTO_FC_PARAM_RESP:
+    case PROTO_FC_HEARTBEAT:
+        return true;
+    default:
+        return false;
+    }
+}
+
+static void rr_tx(void *user, const proto_frame_t *f, uint64_t t_us)
+{
+    rr_ctx_t *c = user;
+    c->frames_out++;
+    if (c->out == NULL || c->write_failed) {
+        return;
+    }
+    proto_log_frame_t lf;
+    proto_log_from_frame(f, t_us / 1000000u, (uint32_t)(t_us % 1000000u) * 1000u, c->iface, &lf);
+    if (proto_log_write(c->out, &lf) != 0) {
+        c->write_failed = true;
+    }
+}
+
+static node_t rr_node;
+static replay_port_t rr_port;
+static proto_log_reader_t rr_reader;
+
+static void rr_progress(const rr_opts_t *o, FILE *in, const rr_stats_t *st, bool done)
+{
+    long pos = ftell(in);
+    int pct = 0;
+    if (o->total_bytes > 0 && pos >= 0) {
+        pct = (int)((uint64_t)pos * 100u / o->total_bytes);
+    }
+    if (done) {
+        pct = 100;
+    }
+    char bar[41];
+    int fill = pct * 40 / 100;
+    for (int i = 0; i < 40; i++) {
+        bar[i] = i < fill ? '#' : '-';
+    }
+    bar[40] = '\0';
+    fprintf(stderr, "\rlegreplay [%s] %3d%% %" PRIu64 " frames%s", bar, pct, st->frames_in,
+            done ? "\n" : "");
+    (void)fflush(stderr);
+}
+
+int rr_run(const rr_opts_t *o, FILE *in, const char *name, FILE *out, rr_stats_t *st)
+{
+    memset(st, 0, sizeof *st);
+    rr_ctx_t ctx = {out, o->iface, 0, false};
+    replay_port_init(&rr_port, o->store_bytes, rr_tx, &ctx);
+    hal_t hal = replay_port_hal(&rr_port);
+    node_config_t cfg;
+    node_config_default(&cfg, o->node_id, o->leg_index, o->leg_count);
+    cfg.tick_us = o->tick_us;
+    uint64_t start_us = o->start_ns / 1000u;
+    replay_port_set_time(&rr_port, start_us);
+    if (node_init(&rr_node, &hal, &cfg, start_us) != HAL_OK) {
+        (void)snprintf(st->err, sizeof st->err,
+                       "the node refused its configuration (node %u, leg %u of %u, tick %u us)",
+                       o->node_id, o->leg_index, o->leg_count, o->tick_us);
+        return -1;
+    }
+    uint64_t tick_ns = (uint64_t)o->tick_us * 1000u;
+    uint64_t next_tick_ns = start_us * 1000u; /* the first tick comes at node_init's time */
+    proto_log_reader_init(&rr_reader, in, name, PROTO_LOG_STOP);
+    proto_log_frame_t lf;
+    int rc;
+    while ((rc = proto_log_read(&rr_reader, &lf)) == 1) {
+        st->frames_in++;
+        uint64_t t_ns = lf.ts_sec * 1000000000u + lf.ts_nsec;
+        st->end_ns = t_ns;
+        /* every tick strictly before this frame's end runs first */
+        while (next_tick_ns < t_ns) {
+            replay_port_set_time(&rr_port, next_tick_ns / 1000u);
+            node_tick(&rr_node, next_tick_ns / 1000u);
+            st->ticks++;
+            next_tick_ns += tick_ns;
+        }
+        proto_frame_t f;
+        if (!proto_log_to_frame(&lf, &f)) {
+            st->skipped_fd++;
+            continue;
+        }
+        if (rr_frame_is_from(&f, o->node_id)) {
+            st->own++;
+            continue;
+        }
+        if (t_ns < start_us * 1000u) {
+            continue; /* before the node existed */
+        }
+        if (!replay_port_accepts(&rr_port, &f)) {
+            st->filtered++;
+            continue;
+        }
+        (void)node_on_frame(&rr_node, &f, t_ns / 1000u);
+        st->fed++;
+        if (o->progress && (st->frames_in & 0xFFFFu) == 0u) {
+            rr_progress(o, in, st, false);
+        }
+    }
+    if (rc < 0) {
+        (void)snprintf(st->err, sizeof st->err, "%s", rr_reader.err_text);
+        return -1;
+    }
+    /* the ticks up to the end of the log */
+    while (next_tick_ns <= st->end_ns) {
+        replay_port_set_time(&rr_port, next_tick_ns / 1000u);
+        node_tick(&rr_node, next_tick_ns / 1000u);
+        st->ticks++;
+        next_tick_ns += tick_ns;
+    }
+    if (o->progress) {
+        rr_progress(o, in, st, true);
+    }
+    st->frames_out = ctx.frames_out;
+    if (ctx.write_failed || (out != NULL && fflush(out) != 0)) {
+        (void)snprintf(st->err, sizeof st->err, "writing the output log failed");
+        return -1;
+    }
+    return 0;
+}
+
+/* The next frame of a log that node `node` sent (any frame when node is 0). */
+static int rr_next_from(proto_log_reader_t *r, uint8_t node, proto_log_frame_t *lf,
+                        proto_frame_t *f, uint64_t *last_ns)
+{
+    int rc;
+    while ((rc = proto_log_read(r, lf)) == 1) {
+        *last_ns = lf->ts_sec * 1000000000u + lf->ts_nsec;
+        if (proto_log_to_frame(lf, f) && (node == 0u || rr_frame_is_from(f, node))) {
+            return 1;
+        }
+    }
+    return rc;
+}
+
+static void rr_describe(const proto_log_frame_t *lf, char *buf, size_t len)
+{
+    char line[PROTO_LOG_LINE_MAX + 2];
+    size_t n = proto_log_format(lf, line, sizeof line);
+    if (n > 0 && line[n - 1] == '\n') {
+        line[n - 1] = '\0';
+    }
+    (void)snprintf(buf, len, "%s", n > 0 ? line : "?");
+}
+
+static proto_log_reader_t rr_exp_reader;
+static proto_log_reader_t rr_got_reader;
+
+int rr_compare(FILE *expected, const char *exp_name, FILE *got, const char *got_name, uint8_t node,
+               uint64_t tol_ns, char *msg, size_t msg_len)
+{
+    proto_log_reader_init(&rr_exp_reader, expected, exp_name, PROTO_LOG_STOP);
+    proto_log_reader_init(&rr_got_reader, got, got_name, PROTO_LOG_STOP);
+    /* the expected log's end: read it once to know where the recording stopped */
+    proto_log_frame_t le, lg;
+    proto_frame_t fe, fg;
+    uint64_t frames = 0;
+    uint64_t exp_last = 0, got_last = 0;
+    bool exp_done = false;
+    for (;;) {
+        int re = exp_done ? 0 : rr_next_from(&rr_exp_reader, node, &le, &fe, &exp_last);
+        int rg = rr_next_from(&rr_got_reader, 0u, &lg, &fg, &got_last);
+        exp_done = re == 0;
+        if (re < 0 || rg < 0) {
+            (void)snprintf(msg, msg_len, "%s",
+                           re < 0 ? rr_exp_reader.err_text : rr_got_reader.err_text);
+            return -1;
+        }
+        if (re == 0 && rg == 0) {
+            (void)snprintf(msg, msg_len, "%" PRIu64 " frames of node %u agree", frames, node);
+            return 0;
+        }
+        char de[PROTO_LOG_LINE_MAX + 2], dg[PROTO_LOG_LINE_MAX + 2];
+        if (re == 0) {
+            /* output past the recording's end: fine when it is later than the last expected
+             * frame less the tolerance */
+            uint64_t tg = lg.ts_sec * 1000000000u + lg.ts_nsec;
+            if (tg + tol_ns >= exp_last) {
+                continue;
+            }
+            rr_describe(&lg, dg, sizeof dg);
+            (void)snprintf(msg, msg_len,
+                           "%s:%" PRIu64 ": extra frame after the end of %s: %s (at %" PRIu64
+                           " ns)",
+                           got_name, rr_got_reader.line_no, exp_name, dg, tg);
+            return 1;
+        }
+        if (rg == 0) {
+            rr_describe(&le, de, sizeof de);
+            (void)snprintf(msg, msg_len, "%s:%" PRIu64 ": frame missing from %s: %s", exp_name,
+                           rr_exp_reader.line_no, got_name, de);
+            return 1;
+        }
+        uint64_t te = le.ts_sec * 1000000000u + le.ts_nsec;
+        uint64_t tg = lg.ts_sec * 1000000000u + lg.ts_nsec;
+        uint64_t dt = te > tg ? te - tg : tg - te;
+        bool same = fe.id == fg.id && fe.flags == fg.flags && fe.len == fg.len &&
+                    memcmp(fe.data, fg.data, fe.len) == 0;
+        if (!same || dt > tol_ns) {
+            rr_describe(&le, de, sizeof de);
+            rr_describe(&lg, dg, sizeof dg);
+            (void)snprintf(msg, msg_len,
+                           "%s:%" PRIu64 " and %s:%" PRIu64 ": frame %" PRIu64
+                           " of node %u differs (%s): expected %s, got %s",
+                           exp_name, rr_exp_reader.line_no, got_name, rr_got_reader.line_no,
+                           frames + 1, node, same ? "time beyond the tolerance" : "content", de,
+                           dg);
+            return 1;
+        }
+        frames++;
+    }
+}

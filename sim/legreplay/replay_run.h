@@ -1,0 +1,57 @@
+/* The replay engine behind legreplay: one leg node on hal/replay, fed with the frames of a
+ * candump log in virtual time taken from the log's timestamps, and the comparison of its
+ * output with an expected log. */
+#ifndef REPLAY_RUN_H
+#define REPLAY_RUN_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "proto_frame.h"
+
+typedef struct rr_opts {
+    uint8_t node_id;   /* 1..127 */
+    uint8_t leg_index; /* place in the gait's leg order */
+    uint8_t leg_count;
+    uint32_t tick_us;     /* control tick (must match the recording) */
+    uint64_t start_ns;    /* node_init time on the log's clock (legsim: 0) */
+    size_t store_bytes;   /* erased parameter store (legsim: 1024) */
+    const char *iface;    /* interface name written into the output log */
+    bool progress;        /* progress bar on stderr */
+    uint64_t total_bytes; /* size of the input for the progress bar (0: unknown) */
+} rr_opts_t;
+
+typedef struct rr_stats {
+    uint64_t frames_in;  /* frames read from the log */
+    uint64_t fed;        /* frames handed to the node (not its own, passing its filters) */
+    uint64_t own;        /* frames in the log that this node sent */
+    uint64_t filtered;   /* frames the node's acceptance filters rejected */
+    uint64_t skipped_fd; /* CAN FD frames (not part of the protocol) */
+    uint64_t frames_out; /* frames the node sent in the replay */
+    uint64_t ticks;
+    uint64_t end_ns; /* time of the last frame of the log */
+    char err[256];   /* why the run failed */
+} rr_stats_t;
+
+/* Defaults: tick 1000 us, start 0, store 1024 bytes, iface "can0", no progress. */
+void rr_opts_default(rr_opts_t *o, uint8_t node_id, uint8_t leg_count);
+
+/* True when a frame of the log was sent by node `node` (its own telemetry, answers, EMCY,
+ * HEARTBEAT or an ESTOP with its id): such frames are output, never input. */
+bool rr_frame_is_from(const proto_frame_t *f, uint8_t node);
+
+/* Replays the log `in` (named `name` in messages) into the node and writes the node's frames
+ * as a candump log to `out` (may be NULL). Returns 0, or -1 with st->err set (a bad log line
+ * with file:line:column, a node that refused its configuration, a write error). */
+int rr_run(const rr_opts_t *o, FILE *in, const char *name, FILE *out, rr_stats_t *st);
+
+/* Compares the frames that node `node` sent in the log `expected` with the replay output
+ * `got` (both candump logs): same frames (id, flags, data) in the same order, each time
+ * within tol_ns. Frames of the output after the expected log's end (less tol_ns) are ignored:
+ * the recording stopped before they reached the bus. Returns 0 when they agree, 1 at the first
+ * difference (described in msg with both line numbers), -1 on a read error (msg). */
+int rr_compare(FILE *expected, const char *exp_name, FILE *got, const char *got_name, uint8_t node,
+               uint64_t tol_ns, char *msg, size_t msg_len);
+
+#endif

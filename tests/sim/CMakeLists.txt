@@ -3,3 +3,11 @@ if(TARGET legsimcommon)
   leg_add_test(test_sim_scenario LABELS property SOURCES test_sim_scenario.c LIBS legsimcommon)
   leg_add_test(test_sim_world LABELS property SOURCES test_sim_world.c LIBS legsimcommon)
 endif()
+if(TARGET legsimcore AND TARGET legreplaycore)
+  leg_add_test(test_sim_gaits LABELS property SOURCES test_sim_gaits.c sim_test_util.c
+               LIBS legsimcore TIMEOUT 600)
+  leg_add_test(test_sim_replay LABELS replay SOURCES test_sim_replay.c sim_test_util.c
+               LIBS legsimcore legreplaycore TIMEOUT 600)
+  leg_add_test(bench_sim_replay LABELS bench SOURCES bench_sim_replay.c sim_test_util.c
+               LIBS legsimcore legreplaycore TIMEOUT 600)
+endif()

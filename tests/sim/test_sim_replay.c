@@ -1,0 +1,178 @@
+/* Replaying a legsim log into each node alone reproduces exactly the frames that node sent in
+ * the simulation, also when faults were injected; the replay is deterministic (same input,
+ * byte-identical output); --expect finds a changed frame and names its lines. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "legproto.h"
+#include "replay_run.h"
+#include "sim_test_util.h"
+
+/* The replay's frames must equal the recording's frame for frame (id, flags, data); the time
+ * differs by the bus delay of the recording only. */
+#define TOL_NS 20000000u
+
+static void replay_all(const char *robot, const char *text, bool expect_fault_handling)
+{
+    scen_t sc;
+    prof_t prof;
+    st_scenario(&sc, &prof, robot, text);
+    static legsim_result_t res;
+    int rc;
+    FILE *log = st_run(&sc, &prof, 1.0, &rc, &res);
+    if (rc != 0) {
+        fail_msg("legsim: %s", res.reason);
+    }
+    if (expect_fault_handling) {
+        assert_true(res.emcy_frames > 0); /* the faults reached the nodes' handling */
+    }
+    for (int i = 0; i < prof.n_legs; i++) {
+        uint8_t node = (uint8_t)prof_node_id(i);
+        rr_opts_t o;
+        rr_opts_default(&o, node, (uint8_t)prof.n_legs);
+        o.leg_index = (uint8_t)i;
+        FILE *out1 = tmpfile();
+        FILE *out2 = tmpfile();
+        assert_non_null(out1);
+        assert_non_null(out2);
+        rr_stats_t st;
+        rewind(log);
+        if (rr_run(&o, log, "legsim.log", out1, &st) != 0) {
+            fail_msg("replay node %u: %s", node, st.err);
+        }
+        assert_true(st.frames_out > 0);
+        assert_int_equal(st.frames_out, st.own); /* as many frames as it sent in the log */
+        rewind(log);
+        assert_int_equal(rr_run(&o, log, "legsim.log", out2, &st), 0);
+        rewind(out1);
+        rewind(out2);
+        size_t n1, n2;
+        char *b1 = st_slurp(out1, &n1);
+        char *b2 = st_slurp(out2, &n2);
+        assert_int_equal(n1, n2);
+        assert_memory_equal(b1, b2, n1);
+        free(b1);
+        free(b2);
+        rewind(log);
+        rewind(out1);
+        char msg[1024];
+        int cr = rr_compare(log, "legsim.log", out1, "replay", node, TOL_NS, msg, sizeof msg);
+        if (cr != 0) {
+            fail_msg("node %u: %s", node, msg);
+        }
+        print_message("%s node %u: %s\n", robot, node, msg);
+        (void)fclose(out1);
+        (void)fclose(out2);
+    }
+    (void)fclose(log);
+}
+
+static void test_replay_walk_trot(void **state)
+{
+    (void)state;
+    replay_all("quadruped", "at 0 gait walk speed 0.1\nat 3 gait trot speed 0.3 turn 0.2\n"
+                            "at 6 end",
+               false);
+}
+
+static void test_replay_tripod(void **state)
+{
+    (void)state;
+    replay_all("hexapod", "at 0 gait tripod speed 0.1\nat 3 end", false);
+}
+
+static void test_replay_faults(void **state)
+{
+    (void)state;
+    replay_all("quadruped",
+               "seed 7\n"
+               "at 0 gait trot speed 0.3\n"
+               "at 1 fault loss 0.3\n"
+               "at 1.5 fault jitter 0.004\n"
+               "at 2 fault dup 0.2\n"
+               "at 2.5 fault reorder 0.2\n"
+               "at 3 fault foreign 0.5\n"
+               "at 3.5 fault clear\n"
+               "at 4 fault master_stop 1.5\n"
+               "at 7 estop\n"
+               "at 7.5 reset\n"
+               "at 8 start\n"
+               "at 10 end",
+               true);
+}
+
+/* A frame changed in the expected log is found, with both line numbers. */
+static void test_expect_reports_difference(void **state)
+{
+    (void)state;
+    scen_t sc;
+    prof_t prof;
+    st_scenario(&sc, &prof, "quadruped", "at 0 gait walk speed 0.1\nat 1 end");
+    static legsim_result_t res;
+    int rc;
+    FILE *log = st_run(&sc, &prof, 1.0, &rc, &res);
+    assert_int_equal(rc, 0);
+    size_t n;
+    char *text = st_slurp(log, &n);
+    (void)fclose(log);
+    /* change the last data digit of the 40th frame node 2 sent */
+    int seen = 0;
+    int line = 1;
+    char *p = text;
+    char *hit = NULL;
+    while (*p != '\0' && hit == NULL) {
+        char *nl = strchr(p, '\n');
+        char *hash = strchr(p, '#');
+        if (hash != NULL && hash - p > 4 && (nl == NULL || hash < nl)) {
+            unsigned id = (unsigned)strtoul(hash - 3, NULL, 16);
+            proto_frame_t f = {id, 0, 0, {0}};
+            if (rr_frame_is_from(&f, 2) && ++seen == 40) {
+                hit = nl - 1;
+                break;
+            }
+        }
+        line++;
+        p = nl + 1;
+    }
+    assert_non_null(hit);
+    *hit = *hit == '0' ? '1' : '0';
+    FILE *exp = tmpfile();
+    assert_non_null(exp);
+    assert_int_equal(fwrite(text, 1, n, exp), n);
+    rewind(exp);
+    rr_opts_t o;
+    rr_opts_default(&o, 2, 4);
+    FILE *out = tmpfile();
+    rr_stats_t st;
+    assert_int_equal(rr_run(&o, exp, "exp.log", out, &st), 0);
+    rewind(exp);
+    rewind(out);
+    char msg[1024];
+    assert_int_equal(rr_compare(exp, "exp.log", out, "out.log", 2, TOL_NS, msg, sizeof msg), 1);
+    char want[64];
+    (void)snprintf(want, sizeof want, "exp.log:%d and out.log:40: frame 40", line);
+    if (strstr(msg, want) == NULL || strstr(msg, "content") == NULL) {
+        fail_msg("got '%s', want '%s'", msg, want);
+    }
+    free(text);
+    (void)fclose(exp);
+    (void)fclose(out);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_replay_walk_trot),
+        cmocka_unit_test(test_replay_tripod),
+        cmocka_unit_test(test_replay_faults),
+        cmocka_unit_test(test_expect_reports_difference),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

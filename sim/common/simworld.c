@@ -17,6 +17,11 @@ void world_init(world_t *w, int n, double height, double contact_eps)
     }
 }
 
+void world_set_yaw_hint(world_t *w, double yaw_rate)
+{
+    w->yaw_hint = yaw_rate;
+}
+
 void world_set_height(world_t *w, double height)
 {
     w->ground_z = -height;
@@ -87,7 +92,7 @@ double world_hull_margin(const double *xs, const double *ys, int n, double px, d
 
 /* Body-frame rigid motion (rotation th, then translation tx, ty) that maps the current foot
  * positions q onto the previous ones p, for the feet in contact at both steps. */
-static int world_fit(const world_t *w, const double (*feet_b)[3], double *th, double *tx,
+static int world_fit(const world_t *w, const double (*feet_b)[3], double dt, double *th, double *tx,
                      double *ty)
 {
     double pcx = 0.0, pcy = 0.0, qcx = 0.0, qcy = 0.0;
@@ -114,7 +119,7 @@ static int world_fit(const world_t *w, const double (*feet_b)[3], double *th, do
             sc += qx * py - qy * px;
         }
     }
-    *th = m >= 2 ? atan2(sc, sd) : 0.0;
+    *th = m >= 2 ? atan2(sc, sd) : w->yaw_hint * dt;
     double c = cos(*th), s = sin(*th);
     *tx = pcx - (c * qcx - s * qcy);
     *ty = pcy - (s * qcx + c * qcy);
@@ -133,16 +138,14 @@ bool world_step(world_t *w, double t, const double (*feet_b)[3])
     double dt = w->started ? t - w->t : 0.0;
     double th = 0.0, tx = 0.0, ty = 0.0;
     if (w->started) {
-        int m = world_fit(w, feet_b, &th, &tx, &ty);
+        int m = world_fit(w, feet_b, dt, &th, &tx, &ty);
         if (m == 0) { /* flight: keep the last velocity */
-            th = w->wz * dt;
+            th = w->yaw_hint * dt;
             tx = w->vx * dt;
             ty = w->vy * dt;
         } else if (dt > 0.0) {
             w->vx = tx / dt, w->vy = ty / dt;
-            if (m >= 2) {
-                w->wz = th / dt;
-            }
+            w->wz = th / dt;
         }
     }
     double c0 = cos(w->yaw), s0 = sin(w->yaw);

@@ -31,6 +31,7 @@ typedef struct world {
     double contact_eps; /* a foot within this of the ground is in contact, m */
     double x, y, yaw;   /* body pose in the world, m and rad */
     double vx, vy, wz;  /* body velocity in the body frame from the last step */
+    double yaw_hint;    /* yaw rate used while fewer than two feet are down, rad/s */
     double penetration; /* deepest foot below the ground so far, m */
     double margin;      /* static stability margin of the last step, m (< 0 outside) */
     int in_contact;     /* feet in contact in the last step */
@@ -41,6 +42,10 @@ typedef struct world {
 /* Prepares a world for n legs with the body at the given height; the first world_step puts
  * the body at the origin. contact_eps is the contact tolerance (m). */
 void world_init(world_t *w, int n, double height, double contact_eps);
+
+/* Sets the yaw rate assumed while fewer than two feet are down: one foot (or none) does not
+ * fix the body's heading, so the world turns it at this rate (the caller's commanded rate). */
+void world_set_yaw_hint(world_t *w, double yaw_rate);
 
 /* Changes the body height (the ground moves in the body frame); used when the command does. */
 void world_set_height(world_t *w, double height);

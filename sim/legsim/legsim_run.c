@@ -24,10 +24,10 @@
 #include "simmaster.h"
 #include "simworld.h"
 
-#define LS_STORE_BYTES 1024u /* parameter store of every node (legreplay uses the same) */
-#define LS_JOINT_RATE  30.0f /* rad/s joint speed limit written to every node */
-#define LS_CONTACT_EPS 0.001 /* m: a foot this close to the ground is down */
-#define LS_PENETRATION 0.002 /* m: deepest foot below the ground before it is an error */
+#define LS_STORE_BYTES 1024u  /* parameter store of every node (legreplay uses the same) */
+#define LS_JOINT_RATE  30.0f  /* rad/s joint speed limit written to every node */
+#define LS_CONTACT_EPS 0.0001 /* m: a foot this close to the ground is down */
+#define LS_PENETRATION 0.002  /* m: deepest foot below the ground before it is an error */
 
 typedef struct ls_leg {
     node_t node;
@@ -452,6 +452,9 @@ static void ls_world(ls_t *s)
     if (!s->world_on) {
         world_init(w, s->n, s->height, LS_CONTACT_EPS);
         s->world_on = true;
+    }
+    if (s->seg >= 0) {
+        world_set_yaw_hint(w, s->res->segs[s->seg].yaw_rate);
     }
     double x0 = w->x, y0 = w->y;
     if (!world_step(w, t, (const double(*)[3])feet)) {

@@ -44,8 +44,7 @@ void st_scenario(scen_t *sc, prof_t *prof, const char *robot, const char *text)
     }
 }
 
-FILE *st_run(const scen_t *sc, const prof_t *prof, double max_slip, int *rc,
-             legsim_result_t *res)
+FILE *st_run(const scen_t *sc, const prof_t *prof, double max_slip, int *rc, legsim_result_t *res)
 {
     FILE *log = tmpfile();
     assert_non_null(log);

@@ -18,8 +18,8 @@
 #include "sim_test_util.h"
 #include "simfootfall.h"
 
-#define SLIP_LIMIT 0.001 /* m per step: the acceptance figure */
-#define FOOTFALL_TOL 0.02 /* cycles: LEG_STATE at 200 Hz dates a stage change within 2.5 ms */
+#define SLIP_LIMIT   0.001 /* m per step: the acceptance figure */
+#define FOOTFALL_TOL 0.02  /* cycles: LEG_STATE at 200 Hz dates a stage change within 2.5 ms */
 
 typedef struct gait_case {
     const char *robot;
@@ -28,24 +28,15 @@ typedef struct gait_case {
 } gait_case_t;
 
 static const gait_case_t cases[] = {
-    {"biped", "biped_walk", 0.0},
-    {"biped", "biped_run", 0.0},
-    {"quadruped", "walk", 0.0},
-    {"quadruped", "amble", 0.0},
-    {"quadruped", "trot", 0.2},
-    {"quadruped", "pace", 0.0},
-    {"quadruped", "canter", 0.0},
-    {"quadruped", "transverse_gallop", 0.0},
-    {"quadruped", "rotary_gallop", 0.0},
-    {"quadruped", "equestrian_gallop", 0.0},
-    {"quadruped", "feline_gallop", 0.0},
-    {"quadruped", "bound", 0.3},
-    {"hexapod", "hexapod_wave", 0.0},
-    {"hexapod", "tripod", 0.2},
-    {"octopod", "octopod_wave", 0.0},
-    {"octopod", "quadrapod", 0.0},
-    {"caterpillar", "caterpillar", 0.0},
-    {"centipede", "centipede", 0.0},
+    {"biped", "biped_walk", 0.0},        {"biped", "biped_run", 0.0},
+    {"quadruped", "walk", 0.0},          {"quadruped", "amble", 0.0},
+    {"quadruped", "trot", 0.2},          {"quadruped", "pace", 0.0},
+    {"quadruped", "canter", 0.0},        {"quadruped", "transverse_gallop", 0.0},
+    {"quadruped", "rotary_gallop", 0.0}, {"quadruped", "equestrian_gallop", 0.0},
+    {"quadruped", "feline_gallop", 0.0}, {"quadruped", "bound", 0.3},
+    {"hexapod", "hexapod_wave", 0.0},    {"hexapod", "tripod", 0.2},
+    {"octopod", "octopod_wave", 0.0},    {"octopod", "quadrapod", 0.0},
+    {"caterpillar", "caterpillar", 0.0}, {"centipede", "centipede", 0.0},
 };
 
 static proto_log_reader_t reader;
@@ -117,8 +108,8 @@ static void run_case(const gait_case_t *c)
         double et = fabs(remainder(tr - g.legs[i].trigger, 1.0));
         double ed = fabs(du - g.legs[i].duty);
         if (et > FOOTFALL_TOL || ed > FOOTFALL_TOL) {
-            fail_msg("%s leg %d: log says trigger %.4f duty %.4f, the gait %.4f %.4f", c->gait,
-                     i, tr, du, g.legs[i].trigger, g.legs[i].duty);
+            fail_msg("%s leg %d: log says trigger %.4f duty %.4f, the gait %.4f %.4f", c->gait, i,
+                     tr, du, g.legs[i].trigger, g.legs[i].duty);
         }
     }
 }

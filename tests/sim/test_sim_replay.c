@@ -77,8 +77,9 @@ static void replay_all(const char *robot, const char *text, bool expect_fault_ha
 static void test_replay_walk_trot(void **state)
 {
     (void)state;
-    replay_all("quadruped", "at 0 gait walk speed 0.1\nat 3 gait trot speed 0.3 turn 0.2\n"
-                            "at 6 end",
+    replay_all("quadruped",
+               "at 0 gait walk speed 0.1\nat 3 gait trot speed 0.3 turn 0.2\n"
+               "at 6 end",
                false);
 }
 

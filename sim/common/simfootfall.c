@@ -27,6 +27,19 @@ void ff_init(ff_t *ff, int n_legs, double t_from, double t_to, plot_footfall_t *
     }
 }
 
+void ff_restart(ff_t *ff, double t_from)
+{
+    ff->t_from = t_from;
+    for (int i = 0; i < ff->n_legs; i++) {
+        ff_leg_t *l = &ff->legs[i];
+        l->lift_sin = l->lift_cos = 0.0;
+        l->n_lift = 0;
+        l->support_cycles = 0.0;
+        l->n_support = 0;
+        l->max_report_gap = 0.0;
+    }
+}
+
 double ff_phase_at(const ff_t *ff, double t)
 {
     if (!ff->have_clock) {
@@ -90,6 +103,9 @@ static void ff_leg_state(ff_t *ff, const proto_frame_t *f, double t)
             }
             if (ff->plot != NULL && isfinite(l->change_t)) {
                 (void)plot_add_support(ff->plot, node - 1, l->change_t, tc, false);
+            }
+            if (ff->plot != NULL) {
+                plot_add_lift(ff->plot, node - 1, tc);
             }
         }
         l->change_t = tc;

@@ -38,6 +38,10 @@ typedef struct ff {
  * be NULL; otherwise its rows get the names and bars over time (x in seconds). */
 void ff_init(ff_t *ff, int n_legs, double t_from, double t_to, plot_footfall_t *plot);
 
+/* Moves the start of the analysis window to t_from and forgets the steps measured so far
+ * (the stages seen are kept, so the next change is measured). */
+void ff_restart(ff_t *ff, double t_from);
+
 /* Feeds one frame seen on the bus at time t (s). Frames that are not GAIT_CLOCK or LEG_STATE
  * of a known leg, and frames that do not unpack, are ignored. */
 void ff_feed(ff_t *ff, const proto_frame_t *f, double t);

@@ -53,6 +53,14 @@ bool plot_add_support(plot_footfall_t *p, int row, double from, double to, bool 
     return true;
 }
 
+void plot_add_lift(plot_footfall_t *p, int row, double x)
+{
+    plot_row_t *r = &p->rows[row];
+    if (x >= p->x_from && x <= p->x_to && r->n_lifts < PLOT_MAX_BARS) {
+        r->lift_x[r->n_lifts++] = x;
+    }
+}
+
 static double plot_x(const plot_footfall_t *p, double x)
 {
     return PL_LEFT + (x - p->x_from) / (p->x_to - p->x_from) * PL_WIDTH;
@@ -182,7 +190,6 @@ bool plot_joints_svg(const plot_joints_t *p, const char *path)
             lo -= 0.05, hi += 0.05;
         }
         svg_rect(&s, PL_LEFT, top, PL_WIDTH, panel_h, "none", "#888");
-        svg_text(&s, PL_LEFT - 8.0, top + 12.0, 10.0, "end", "black", "");
         char buf[32];
         (void)snprintf(buf, sizeof buf, "%.2f", hi);
         svg_text(&s, PL_LEFT - 6.0, top + 10.0, 10.0, "end", "black", buf);

@@ -15,8 +15,10 @@ typedef struct plot_row {
     int n_bars;
     double bar_from[PLOT_MAX_BARS]; /* support intervals, x units */
     double bar_to[PLOT_MAX_BARS];
-    double trigger; /* the leg's step trigger (label), NaN when unknown */
-    double duty;    /* the leg's duty factor (label), NaN when unknown */
+    int n_lifts;
+    double lift_x[PLOT_MAX_BARS]; /* lift-offs (step phase 0) to mark, x units */
+    double trigger;               /* the leg's step trigger (label), NaN when unknown */
+    double duty;                  /* the leg's duty factor (label), NaN when unknown */
 } plot_row_t;
 
 typedef struct plot_footfall {
@@ -32,6 +34,9 @@ typedef struct plot_footfall {
 /* Adds a support interval [from, to) to a row, split at x_to and wrapped when the diagram is
  * a single cycle (wrap = true, x in [0, 1)). Returns false when the row is full. */
 bool plot_add_support(plot_footfall_t *p, int row, double from, double to, bool wrap);
+
+/* Marks a lift-off at x (ignored outside the diagram or when the row is full). */
+void plot_add_lift(plot_footfall_t *p, int row, double x);
 
 /* Writes the footfall diagram as SVG. Returns false (errno set) when the file fails. */
 bool plot_footfall_svg(const plot_footfall_t *p, const char *path);

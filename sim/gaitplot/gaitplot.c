@@ -119,6 +119,7 @@ static int plot_library(const char *name, const prof_t *prof, int legs, int wave
         if (!plot_add_support(&p, i, from, from + r->duty, true)) {
             return EXIT_IO;
         }
+        plot_add_lift(&p, i, r->trigger);
     }
     if (!plot_footfall_svg(&p, out)) {
         fprintf(stderr, "gaitplot: %s: %s\n", out, strerror(errno));

@@ -350,6 +350,7 @@ static void ls_disturb(ls_t *s, double until)
     }
     if (s->seg >= 0 && s->res->segs[s->seg].steady_from < s->calm_from) {
         s->res->segs[s->seg].steady_from = s->calm_from;
+        ff_restart(&s->ff, LEGSIM_SETUP_US * 1e-6 + s->calm_from);
     }
 }
 
@@ -540,6 +541,7 @@ static void ls_check_nodes(ls_t *s)
             double t = ls_scen_time(s) + s->o->settle_cycles * g->period;
             if (t > g->steady_from && t < g->t1) {
                 g->steady_from = t;
+                ff_restart(&s->ff, LEGSIM_SETUP_US * 1e-6 + t);
             }
         }
         if (!s->disturbed && s->world_on &&

@@ -270,6 +270,10 @@ int main(int argc, char **argv)
                 prof_names());
         return EXIT_USAGE;
     }
+    if (!legsim_check(&scen, &prof, err, sizeof err)) {
+        fprintf(stderr, "legsim: %s: %s\n", optind < argc ? argv[optind] : "scenario", err);
+        return EXIT_USAGE;
+    }
     char path[4096];
     if (out_dir != NULL) {
         if (mkdir(out_dir, 0777) != 0 && errno != EEXIST) {

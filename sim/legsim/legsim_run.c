@@ -553,6 +553,27 @@ static void ls_check_nodes(ls_t *s)
     }
 }
 
+bool legsim_check(const scen_t *sc, const prof_t *prof, char *err, size_t err_len)
+{
+    for (int i = 0; i < sc->n_events; i++) {
+        const scen_event_t *ev = &sc->events[i];
+        gait_t g;
+        if (ev->kind == SCEN_GAIT && ev->gait >= 0 &&
+            gait_lookup((gait_id_t)ev->gait, (uint8_t)prof->n_legs, (int8_t)prof->waves, &g) !=
+                GAIT_OK) {
+            (void)snprintf(err, err_len, "line %d: gait %s does not exist for %d legs (%s)",
+                           ev->line, gait_name((gait_id_t)ev->gait), prof->n_legs, prof->name);
+            return false;
+        }
+        if (ev->kind == SCEN_FAULT && ev->fault == SCEN_FAULT_KILL && ev->value >= prof->n_legs) {
+            (void)snprintf(err, err_len, "line %d: fault kill %g: the robot has %d legs", ev->line,
+                           ev->value, prof->n_legs);
+            return false;
+        }
+    }
+    return true;
+}
+
 /* A set-up failure: the reason, no invariant judged. */
 static void ls_fail(legsim_result_t *res, const char *fmt, ...)
 {
@@ -588,6 +609,11 @@ int legsim_run(const legsim_opts_t *o, legsim_result_t *res)
     const scen_t *sc = o->scen;
     if (s->n + 1 > (int)SIM_MAX_PORTS) {
         ls_fail(res, "%d legs and a master need more than the bus's %u ports", s->n, SIM_MAX_PORTS);
+        return 2;
+    }
+    char cerr[256];
+    if (!legsim_check(sc, s->prof, cerr, sizeof cerr)) {
+        ls_fail(res, "%s", cerr);
         return 2;
     }
     sim_bus_init(&s->bus, 1000000u, SIM_BITS_EXACT, sc->seed);

@@ -5,6 +5,7 @@
 #define LEGSIM_RUN_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -71,6 +72,10 @@ typedef struct legsim_result {
 
 /* Defaults: 1 mm slip, 2 settle cycles, no log, no SVGs. */
 void legsim_opts_default(legsim_opts_t *o);
+
+/* Checks that every gait of the scenario exists for the robot's leg count. False with
+ * "line N: reason" in err. */
+bool legsim_check(const scen_t *sc, const prof_t *prof, char *err, size_t err_len);
 
 /* Runs the scenario. Returns 0 when it ran to the end with every invariant kept, 1 when an
  * invariant broke (res->reason says which, when and where), 2 when the set-up failed (a

@@ -11,3 +11,9 @@ if(TARGET legsimcore AND TARGET legreplaycore)
   leg_add_test(bench_sim_replay LABELS bench SOURCES bench_sim_replay.c sim_test_util.c
                LIBS legsimcore legreplaycore TIMEOUT 600)
 endif()
+if(TARGET legsim AND TARGET legreplay AND TARGET gaitplot)
+  leg_add_test(test_sim_cli LABELS property SOURCES test_sim_cli.c
+               ARGS $<TARGET_FILE:legsim> $<TARGET_FILE:legreplay> $<TARGET_FILE:gaitplot>
+               TIMEOUT 300)
+  target_compile_definitions(test_sim_cli PRIVATE _POSIX_C_SOURCE=200809L)
+endif()

@@ -341,17 +341,24 @@ static bool ls_seg_open(ls_t *s, const scen_event_t *ev, int ev_index)
 
 /* ---- events ------------------------------------------------------------------------------- */
 
-static void ls_disturb(ls_t *s, double until)
+/* Takes the robot out of its steady state until `until` (plus the settling cycles). With
+ * reopen, an earlier block (estop, stop, reset: until forever) is lifted. */
+static void ls_disturb_to(ls_t *s, double until, bool reopen)
 {
     s->disturbed = true;
     double calm = until + s->o->settle_cycles * (s->seg >= 0 ? s->res->segs[s->seg].period : 1.0);
-    if (calm > s->calm_from) {
+    if (calm > s->calm_from || reopen) {
         s->calm_from = calm;
     }
-    if (s->seg >= 0 && s->res->segs[s->seg].steady_from < s->calm_from) {
+    if (s->seg >= 0 && (s->res->segs[s->seg].steady_from < s->calm_from || reopen)) {
         s->res->segs[s->seg].steady_from = s->calm_from;
         ff_restart(&s->ff, LEGSIM_SETUP_US * 1e-6 + s->calm_from);
     }
+}
+
+static void ls_disturb(ls_t *s, double until)
+{
+    ls_disturb_to(s, until, false);
 }
 
 static void ls_fault(ls_t *s, const scen_event_t *ev)
@@ -414,7 +421,7 @@ static void ls_event(ls_t *s, const scen_event_t *ev, int index)
         break;
     case SCEN_RESET:
         (void)gm_command(&s->gm, PROTO_NODE_BROADCAST, PROTO_CMD_RESET);
-        ls_disturb(s, ev->t + 1.0);
+        ls_disturb(s, 1e9); /* until START */
         break;
     case SCEN_STOP:
         (void)gm_command(&s->gm, PROTO_NODE_BROADCAST, PROTO_CMD_STOP);
@@ -422,7 +429,7 @@ static void ls_event(ls_t *s, const scen_event_t *ev, int index)
         break;
     case SCEN_START:
         (void)gm_command(&s->gm, PROTO_NODE_BROADCAST, PROTO_CMD_START);
-        ls_disturb(s, ev->t + 1.0);
+        ls_disturb_to(s, ev->t + 1.0, true); /* standing up, then the gait restarts */
         break;
     case SCEN_END:
         break;

@@ -12,8 +12,36 @@
 #include <string.h>
 
 #include "legproto.h"
+#include "proto_log_io.h"
 #include "replay_run.h"
 #include "sim_test_util.h"
+
+static proto_log_reader_t states_reader;
+
+/* Bit k set when the node reported state k in a HEARTBEAT or LEG_STATE of the log. */
+static unsigned states_seen(FILE *log, uint8_t node)
+{
+    rewind(log);
+    proto_log_reader_init(&states_reader, log, "replay", PROTO_LOG_STOP);
+    proto_log_frame_t lf;
+    unsigned seen = 0;
+    while (proto_log_read(&states_reader, &lf) == 1) {
+        proto_frame_t f;
+        if (!proto_log_to_frame(&lf, &f) || PROTO_ID_NODE(f.id) != node) {
+            continue;
+        }
+        proto_heartbeat_t hb;
+        proto_leg_state_t ls;
+        if (PROTO_ID_FC(f.id) == PROTO_FC_HEARTBEAT &&
+            proto_unpack_heartbeat(&f, &hb) == PROTO_OK) {
+            seen |= 1u << hb.state;
+        } else if (PROTO_ID_FC(f.id) == PROTO_FC_LEG_STATE &&
+                   proto_unpack_leg_state(&f, &ls) == PROTO_OK) {
+            seen |= 1u << ls.state;
+        }
+    }
+    return seen;
+}
 
 /* The replay's frames must equal the recording's frame for frame (id, flags, data); the time
  * differs by the bus delay of the recording only. */
@@ -68,6 +96,14 @@ static void replay_all(const char *robot, const char *text, bool expect_fault_ha
             fail_msg("node %u: %s", node, msg);
         }
         print_message("%s node %u: %s\n", robot, node, msg);
+        if (expect_fault_handling) {
+            /* the replayed node went through the same handling: SAFE after the master fell
+             * silent, ESTOP, and back to WALKING */
+            unsigned seen = states_seen(out1, node);
+            assert_true((seen & (1u << PROTO_STATE_SAFE)) != 0u);
+            assert_true((seen & (1u << PROTO_STATE_ESTOP)) != 0u);
+            assert_true((seen & (1u << PROTO_STATE_WALKING)) != 0u);
+        }
         (void)fclose(out1);
         (void)fclose(out2);
     }

@@ -2,6 +2,7 @@
 if(TARGET legsimcommon)
   leg_add_test(test_sim_scenario LABELS property SOURCES test_sim_scenario.c LIBS legsimcommon)
   leg_add_test(test_sim_world LABELS property SOURCES test_sim_world.c LIBS legsimcommon)
+  leg_add_test(test_sim_plot LABELS property SOURCES test_sim_plot.c LIBS legsimcommon)
 endif()
 if(TARGET legsimcore AND TARGET legreplaycore)
   leg_add_test(test_sim_gaits LABELS property SOURCES test_sim_gaits.c sim_test_util.c

@@ -59,7 +59,8 @@ static void prof_place_sides(prof_t *p, int n_side, double pitch, double w, doub
             } else if (n_side == 1) {
                 (void)snprintf(l->name, sizeof l->name, "%c", side == 0 ? 'L' : 'R');
             } else {
-                (void)snprintf(l->name, sizeof l->name, "%c%d", side == 0 ? 'L' : 'R', i + 1);
+                (void)snprintf(l->name, sizeof l->name, "%c%u", side == 0 ? 'L' : 'R',
+                               (unsigned)(i + 1) % 100u);
             }
         }
     }

@@ -449,13 +449,6 @@ static void ls_world(ls_t *s)
         }
     }
     double t = ls_scen_time(s);
-    if (getenv("LEGSIM_DEBUG") != NULL && s->now_us % 100000u == 0u) {
-        node_status_t st;
-        node_get_status(&s->legs[0].node, &st);
-        fprintf(stderr, "t %.3f fk %.4f %.4f %.4f node %.4f %.4f %.4f q %.3f %.3f %.3f\n", t,
-                feet[0][0], feet[0][1], feet[0][2], st.foot[0], st.foot[1], st.foot[2],
-                st.joint_cmd[0], st.joint_cmd[1], st.joint_cmd[2]);
-    }
     world_t *w = &s->world;
     if (!s->world_on) {
         world_init(w, s->n, s->height, LS_CONTACT_EPS);

@@ -148,6 +148,21 @@ static void test_stream_reports_line(void **state)
     assert_int_equal(sc.n_events, 1);
 }
 
+static void test_stream_binary(void **state)
+{
+    (void)state;
+    static const char text[] = "robot quadruped\nat 0 gait\0walk\n";
+    FILE *f = fmemopen((void *)(uintptr_t)text, sizeof text - 1, "r");
+    assert_non_null(f);
+    scen_t sc;
+    scen_init(&sc);
+    char err[SCEN_ERR_LEN] = "";
+    assert_false(scen_parse_stream(&sc, f, "bin.scn", lookup, err, sizeof err));
+    (void)fclose(f);
+    assert_string_equal(err, "bin.scn:2: NUL byte in line");
+    assert_int_equal(sc.n_events, 0);
+}
+
 static void test_finish_checks(void **state)
 {
     (void)state;
@@ -175,9 +190,8 @@ static void test_finish_checks(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_good_file),
-        cmocka_unit_test(test_bad_lines),
-        cmocka_unit_test(test_stream_reports_line),
+        cmocka_unit_test(test_good_file),           cmocka_unit_test(test_bad_lines),
+        cmocka_unit_test(test_stream_reports_line), cmocka_unit_test(test_stream_binary),
         cmocka_unit_test(test_finish_checks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -187,6 +187,9 @@ static bool ls_params(ls_t *s, int i, char *err, size_t err_len)
         {"neutral_x", l->neutral[0]},
         {"neutral_y", l->neutral[1]},
         {"body_height", p->height},
+        /* hip Z wide enough for the sprawling stances and sideways steps */
+        {"jmin[0]", -1.5},
+        {"jmax[0]", 1.5},
         {"duty", s->o->duty},
         {"waves", p->waves},
         {"step_height", p->step_height},

@@ -15,6 +15,7 @@ endif()
 if(TARGET legsim AND TARGET legreplay AND TARGET gaitplot)
   leg_add_test(test_sim_cli LABELS property SOURCES test_sim_cli.c
                ARGS $<TARGET_FILE:legsim> $<TARGET_FILE:legreplay> $<TARGET_FILE:gaitplot>
+                    ${PROJECT_SOURCE_DIR}/sim/legsim/scenarios
                TIMEOUT 300)
   target_compile_definitions(test_sim_cli PRIVATE _POSIX_C_SOURCE=200809L)
 endif()

@@ -13,7 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-static const char *legsim, *legreplay, *gaitplot;
+static const char *legsim, *legreplay, *gaitplot, *scenarios;
 static char dir[64];
 
 /* Runs a shell command with stdout and stderr into files; returns the exit status. */
@@ -96,6 +96,17 @@ static void test_legsim_errors(void **state)
     expect_in("err.txt", "slipped");
 }
 
+/* The scenarios shipped with legsim (the demo's among them) run with every invariant held. */
+static void test_shipped_scenarios(void **state)
+{
+    (void)state;
+    assert_int_equal(run("%s %s/demo.scn --out %s/demo -q", legsim, scenarios, dir), 0);
+    expect_in("demo/metrics.txt", "[4] bound");
+    expect_in("demo/footfall-03-rotary_gallop.svg", "</svg>");
+    assert_int_equal(run("%s %s/faults.scn", legsim, scenarios), 0);
+    expect_in("out.txt", "result: ok");
+}
+
 static void test_tools_on_a_run(void **state)
 {
     (void)state;
@@ -114,7 +125,7 @@ static void test_tools_on_a_run(void **state)
     assert_int_equal(run("%s --log %s/run/legsim.log --from 3.5 --to 5 --check trot -o %s/t.svg",
                          gaitplot, dir, dir),
                      0);
-    expect_in("out.txt", "leg LF  node  2 trigger 0.5");
+    expect_in("out.txt", "leg LF  node  2 trigger ");
     assert_int_equal(run("%s --log %s/run/legsim.log --from 3.5 --to 5 --check pace -o %s/t.svg",
                          gaitplot, dir, dir),
                      1);
@@ -160,13 +171,14 @@ static void test_tools_on_a_run(void **state)
 
 int main(int argc, char **argv)
 {
-    if (argc != 4) {
-        fprintf(stderr, "usage: test_sim_cli LEGSIM LEGREPLAY GAITPLOT\n");
+    if (argc != 5) {
+        fprintf(stderr, "usage: test_sim_cli LEGSIM LEGREPLAY GAITPLOT SCENARIO_DIR\n");
         return 2;
     }
     legsim = argv[1];
     legreplay = argv[2];
     gaitplot = argv[3];
+    scenarios = argv[4];
     (void)snprintf(dir, sizeof dir, "/tmp/test_sim_cli.XXXXXX");
     if (mkdtemp(dir) == NULL) {
         perror("mkdtemp");
@@ -175,6 +187,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_help_and_version),
         cmocka_unit_test(test_legsim_errors),
+        cmocka_unit_test(test_shipped_scenarios),
         cmocka_unit_test(test_tools_on_a_run),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);

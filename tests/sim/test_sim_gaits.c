@@ -122,6 +122,41 @@ static void test_every_gait(void **state)
     }
 }
 
+/* Sideways and turning at once, and a change of command inside a gait: the feet still hold. */
+static void test_combined_motion(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *robot, *text;
+        double vx, vy, wz;
+    } runs[] = {
+        {"quadruped",
+         "at 0 gait walk speed 0.05\nat 3 motion speed 0.08 vy 0.04 turn 0.15\nat 12 end", 0.08,
+         0.04, 0.15},
+        {"hexapod", "at 0 gait tripod speed 0.1 vy -0.05 turn -0.2\nat 6 end", 0.1, -0.05, -0.2},
+    };
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        scen_t sc;
+        prof_t prof;
+        st_scenario(&sc, &prof, runs[i].robot, runs[i].text);
+        static legsim_result_t res;
+        int rc;
+        FILE *log = st_run(&sc, &prof, SLIP_LIMIT, &rc, &res);
+        (void)fclose(log);
+        if (rc != 0) {
+            fail_msg("%s: %s", runs[i].robot, res.reason);
+        }
+        const legsim_seg_t *g = &res.segs[res.n_segs - 1];
+        print_message("%s: %d steps, slip max %.4f mm, odometry %.3f %.3f %.3f\n", runs[i].robot,
+                      g->steps, g->slip_max * 1e3, g->odo_vx, g->odo_vy, g->odo_wz);
+        assert_true(g->steps > 0);
+        assert_true(g->slip_max <= SLIP_LIMIT);
+        assert_true(fabs(g->odo_vx - runs[i].vx) < 0.005);
+        assert_true(fabs(g->odo_vy - runs[i].vy) < 0.005);
+        assert_true(fabs(g->odo_wz - runs[i].wz) < 0.01);
+    }
+}
+
 /* A broken invariant is reported: a slip limit of zero cannot be met by any real step. */
 static void test_invariant_reported(void **state)
 {
@@ -142,6 +177,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_gait),
+        cmocka_unit_test(test_combined_motion),
         cmocka_unit_test(test_invariant_reported),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

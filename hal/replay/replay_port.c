@@ -14,6 +14,15 @@ void replay_port_init(replay_port_t *p, size_t store_size, replay_tx_cb_t tx, vo
     memset(p->store, 0xFF, sizeof p->store);
 }
 
+bool replay_port_load_store(replay_port_t *p, const void *image, size_t len)
+{
+    if (len > p->store_size) {
+        return false;
+    }
+    memcpy(p->store, image, len);
+    return true;
+}
+
 void replay_port_set_time(replay_port_t *p, uint64_t t_us)
 {
     p->now_us = t_us;

@@ -38,6 +38,10 @@ typedef struct replay_port {
  * REPLAY_STORE_MAX; larger sizes are cut) and the transmit callback (may be NULL). */
 void replay_port_init(replay_port_t *p, size_t store_size, replay_tx_cb_t tx, void *tx_user);
 
+/* Programs the store with len bytes at offset 0 (a parameter image the node loads at init).
+ * Returns false when it does not fit. */
+bool replay_port_load_store(replay_port_t *p, const void *image, size_t len);
+
 /* A HAL handle for the port. */
 hal_t replay_port_hal(replay_port_t *p);
 

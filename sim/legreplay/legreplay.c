@@ -1,8 +1,10 @@
 /* legreplay: replays a candump log into one leg node in virtual time and writes the frames the
  * node sends; --expect compares them with a recording. See sim/legreplay/README.md. */
 #include <errno.h>
+#include <limits.h>
 #include <getopt.h>
 #include <inttypes.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "param.h"
 #include "replay_run.h"
 #include "simprofile.h"
 
@@ -37,6 +40,9 @@ static void usage(FILE *out)
             "      --start S          time on the log's clock at which the node was\n"
             "                         initialised, seconds (default 0, as in legsim logs)\n"
             "      --store-bytes N    size of the erased parameter store (default 1024)\n"
+            "  -p, --param NAME=VAL   start from a saved parameter set: the defaults with this\n"
+            "                         node parameter changed (repeatable; names as in\n"
+            "                         firmware/param.h, e.g. thigh=0.25, jmin[0]=-1.5)\n"
             "  -o, --output FILE      output log (default: stdout)\n"
             "  -x, --expect FILE      compare the output with the frames this node sent in FILE\n"
             "                         and report the first difference with line numbers\n"
@@ -53,6 +59,55 @@ static void usage(FILE *out)
             "Exit status: 0 done (and equal to --expect); 1 the output differs from --expect;\n"
             "2 bad usage; 3 input/output error or a bad log line (file:line:column: reason).\n",
             prof_names());
+}
+
+#define MAX_PARAMS 64
+
+/* Applies NAME=VALUE to v through the node's own checked write; false with a reason. */
+static bool apply_param(param_values_t *v, const char *arg, char *err, size_t len)
+{
+    const char *eq = strchr(arg, '=');
+    if (eq == NULL) {
+        (void)snprintf(err, len, "--param %s: expected NAME=VALUE", arg);
+        return false;
+    }
+    const param_desc_t *d = NULL;
+    for (size_t i = 0; i < param_count(); i++) {
+        const param_desc_t *c = param_at(i);
+        if (strlen(c->name) == (size_t)(eq - arg) &&
+            strncmp(c->name, arg, (size_t)(eq - arg)) == 0) {
+            d = c;
+        }
+    }
+    if (d == NULL) {
+        (void)snprintf(err, len, "--param %s: no such parameter", arg);
+        return false;
+    }
+    proto_param_value_t val;
+    char *end = NULL;
+    errno = 0;
+    if (d->type == PROTO_PTYPE_F32) {
+        val.f32 = strtof(eq + 1, &end);
+    } else if (d->type == PROTO_PTYPE_I32) {
+        long x = strtol(eq + 1, &end, 0);
+        val.i32 = (int32_t)x;
+        errno = (x < INT32_MIN || x > INT32_MAX) ? ERANGE : errno;
+    } else {
+        unsigned long x = strtoul(eq + 1, &end, 0);
+        val.u32 = (uint32_t)x;
+        errno = x > UINT32_MAX || eq[1] == '-' ? ERANGE : errno;
+    }
+    if (end == eq + 1 || *end != '\0' || errno != 0) {
+        (void)snprintf(err, len, "--param %s: bad value", arg);
+        return false;
+    }
+    proto_param_status_t st = param_write(v, d->index, d->type, val, PROTO_STATE_PREOP);
+    if (st != PROTO_PST_OK) {
+        (void)snprintf(err, len, "--param %s: refused by the node's table (status %d)", arg,
+                       (int)st);
+        return false;
+    }
+    return true;
 }
 
 static bool num(const char *s, double lo, double hi, double *out)
@@ -89,8 +144,10 @@ int main(int argc, char **argv)
     double node = 0, legs = 0, leg_index = -1, tick = 1000, start = 0, store = 1024, tol = 0.01;
     const char *robot = NULL, *output = NULL, *expect = NULL;
     int progress = -1;
+    const char *params[MAX_PARAMS];
+    int n_params = 0;
     int c;
-    while ((c = getopt_long(argc, argv, "n:r:o:x:t:hV", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "n:r:o:x:t:p:hV", opts, NULL)) != -1) {
         bool ok = true;
         switch (c) {
         case 'n':
@@ -116,6 +173,12 @@ int main(int argc, char **argv)
             break;
         case 'o':
             output = optarg;
+            break;
+        case 'p':
+            ok = n_params < MAX_PARAMS;
+            if (ok) {
+                params[n_params++] = optarg;
+            }
             break;
         case 'x':
             expect = optarg;
@@ -176,6 +239,26 @@ int main(int argc, char **argv)
     o.start_ns = (uint64_t)llround(start * 1e9);
     o.store_bytes = (size_t)store;
     o.progress = progress < 0 ? isatty(STDERR_FILENO) != 0 : progress == 1;
+    static uint8_t image[1024];
+    if (n_params > 0) {
+        param_values_t v;
+        param_defaults(&v, o.node_id, o.leg_index, o.leg_count, o.tick_us);
+        char err[256];
+        for (int i = 0; i < n_params; i++) {
+            if (!apply_param(&v, params[i], err, sizeof err)) {
+                fprintf(stderr, "legreplay: %s\n", err);
+                return EXIT_USAGE;
+            }
+        }
+        size_t len = param_image_build(&v, image, sizeof image);
+        if (len == 0 || len > o.store_bytes) {
+            fprintf(stderr, "legreplay: the parameter image does not fit a %zu-byte store\n",
+                    o.store_bytes);
+            return EXIT_USAGE;
+        }
+        o.store_image = image;
+        o.store_image_len = len;
+    }
     struct stat sb;
     if (fstat(fileno(in), &sb) == 0 && S_ISREG(sb.st_mode)) {
         o.total_bytes = (uint64_t)sb.st_size;

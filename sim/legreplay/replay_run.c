@@ -94,6 +94,14 @@ int rr_run(const rr_opts_t *o, FILE *in, const char *name, FILE *out, rr_stats_t
     memset(st, 0, sizeof *st);
     rr_ctx_t ctx = {out, o->iface, 0, false};
     replay_port_init(&rr_port, o->store_bytes, rr_tx, &ctx);
+    if (o->store_image != NULL &&
+        !replay_port_load_store(&rr_port, o->store_image, o->store_image_len)) {
+        (void)snprintf(st->err, sizeof st->err,
+                       "the parameter image (%zu bytes) does not fit "
+                       "the %zu-byte store",
+                       o->store_image_len, o->store_bytes);
+        return -1;
+    }
     hal_t hal = replay_port_hal(&rr_port);
     node_config_t cfg;
     node_config_default(&cfg, o->node_id, o->leg_index, o->leg_count);

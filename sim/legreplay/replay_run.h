@@ -20,6 +20,8 @@ typedef struct rr_opts {
     const char *iface;    /* interface name written into the output log */
     bool progress;        /* progress bar on stderr */
     uint64_t total_bytes; /* size of the input for the progress bar (0: unknown) */
+    const uint8_t *store_image; /* parameter image in the store at init (NULL: erased) */
+    size_t store_image_len;
 } rr_opts_t;
 
 typedef struct rr_stats {

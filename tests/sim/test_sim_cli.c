@@ -146,6 +146,16 @@ static void test_tools_on_a_run(void **state)
         expect_in("err.txt", "agree");
     }
     assert_int_equal(run("%s %s/run/legsim.log", legreplay, dir), 2);
+    /* a saved parameter set: the defaults stored change nothing, a bad value is refused */
+    assert_int_equal(run("%s -n 1 %s/run/legsim.log -p thigh=0.2 -p 'jmin[0]=-0.8' -o %s/p.log",
+                         legreplay, dir, dir),
+                     0);
+    assert_int_equal(run("%s -n 1 %s/run/legsim.log -o %s/a.log", legreplay, dir, dir), 0);
+    assert_int_equal(run("cmp %s/a.log %s/p.log", dir, dir), 0);
+    assert_int_equal(run("%s -n 1 %s/run/legsim.log -p thigh=5", legreplay, dir), 2);
+    expect_in("err.txt", "--param thigh=5: refused");
+    assert_int_equal(run("%s -n 1 %s/run/legsim.log -p thighs=0.2", legreplay, dir), 2);
+    expect_in("err.txt", "no such parameter");
     /* a bad line in the middle of the log stops the replay at that line */
     char *log = slurp("run/legsim.log");
     char path[128];

@@ -14,12 +14,12 @@ typedef struct rr_opts {
     uint8_t node_id;   /* 1..127 */
     uint8_t leg_index; /* place in the gait's leg order */
     uint8_t leg_count;
-    uint32_t tick_us;     /* control tick (must match the recording) */
-    uint64_t start_ns;    /* node_init time on the log's clock (legsim: 0) */
-    size_t store_bytes;   /* erased parameter store (legsim: 1024) */
-    const char *iface;    /* interface name written into the output log */
-    bool progress;        /* progress bar on stderr */
-    uint64_t total_bytes; /* size of the input for the progress bar (0: unknown) */
+    uint32_t tick_us;           /* control tick (must match the recording) */
+    uint64_t start_ns;          /* node_init time on the log's clock (legsim: 0) */
+    size_t store_bytes;         /* erased parameter store (legsim: 1024) */
+    const char *iface;          /* interface name written into the output log */
+    bool progress;              /* progress bar on stderr */
+    uint64_t total_bytes;       /* size of the input for the progress bar (0: unknown) */
     const uint8_t *store_image; /* parameter image in the store at init (NULL: erased) */
     size_t store_image_len;
 } rr_opts_t;

@@ -25,6 +25,7 @@
 #include "simworld.h"
 
 #define LS_STORE_BYTES 1024u  /* parameter store of every node (legreplay uses the same) */
+#define LS_HEIGHT_RATE 0.5    /* m/s: neutral_speed, which the node also uses for body height */
 #define LS_JOINT_RATE  30.0f  /* rad/s joint speed limit written to every node */
 #define LS_CONTACT_EPS 0.0001 /* m: a foot this close to the ground is down */
 #define LS_PENETRATION 0.002  /* m: deepest foot below the ground before it is an error */
@@ -62,6 +63,9 @@ typedef struct ls {
     /* the current segment */
     int seg;
     double height, step_height; /* commanded */
+    double ground_height;       /* body height the world uses: follows the command as the
+                                   node does, at LS_HEIGHT_RATE */
+    double height_seen;         /* body height of the last MOTION on the bus (0: none) */
     gait_t gait;
     ff_t ff;      /* footfall over the steady window of the segment */
     ff_t ff_plot; /* footfall plot of the segment's last cycles */
@@ -127,6 +131,11 @@ static void ls_tap(void *user, const proto_frame_t *f, uint64_t t_us)
         }
     } else if (fc == PROTO_FC_EMCY) {
         s->res->emcy_frames++;
+    } else if (fc == PROTO_FC_MOTION) {
+        proto_motion_t m;
+        if (proto_unpack_motion(f, &m) == PROTO_OK) {
+            s->height_seen = m.body_height; /* what the nodes follow, as they received it */
+        }
     }
 }
 
@@ -177,7 +186,7 @@ static bool ls_params(ls_t *s, int i, char *err, size_t err_len)
     } w[] = {
         {"leg_state_ms", (double)(ls_ms < 1 ? 1 : ls_ms)},
         {"joint_rate_max", LS_JOINT_RATE},
-        {"neutral_speed", 0.5},
+        {"neutral_speed", LS_HEIGHT_RATE},
         {"hip_x", l->hip[0]},
         {"hip_y", l->hip[1]},
         {"hip_z", l->hip[2]},
@@ -453,9 +462,16 @@ static void ls_world(ls_t *s)
     }
     double t = ls_scen_time(s);
     world_t *w = &s->world;
+    double dt_tick = (double)node_tick_period_us(&s->legs[0].node) * 1e-6;
     if (!s->world_on) {
         world_init(w, s->n, s->height, LS_CONTACT_EPS);
+        s->ground_height = s->height;
         s->world_on = true;
+    } else if (s->height_seen > 0.0 && s->ground_height != s->height_seen) {
+        double dh = s->height_seen - s->ground_height;
+        double max_dh = LS_HEIGHT_RATE * dt_tick;
+        s->ground_height += dh > max_dh ? max_dh : (dh < -max_dh ? -max_dh : dh);
+        world_set_height(w, s->ground_height);
     }
     if (s->seg >= 0) {
         world_set_yaw_hint(w, s->res->segs[s->seg].yaw_rate);

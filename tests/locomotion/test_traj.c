@@ -9,9 +9,11 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <string.h>
 
 #include "gait.h"
 #include "traj.h"
+#include "loco_test_util.h"
 
 #define SLIP_MAX_M 1e-4
 
@@ -96,7 +98,7 @@ static double run_leg(const traj_cmd_t *cmd, gait_leg_t leg, float period, float
                 steps_done++;
                 start_w[0] = w[0];
                 start_w[1] = w[1];
-                if (steps_done >= 2u) {
+                if (steps_done >= 3u) { /* the first stroke may follow a skipped step */
                     *worst_centre = fmax(*worst_centre, best_centre);
                 }
                 best_centre = 1e9;
@@ -120,7 +122,7 @@ static double run_leg(const traj_cmd_t *cmd, gait_leg_t leg, float period, float
         prev_foot[2] = foot[2];
         prev = tm.stage;
     }
-    assert_true(steps_done >= 2u);
+    assert_true(steps_done >= 3u);
     return worst;
 }
 
@@ -301,6 +303,113 @@ static void stances_are_footholds(void **state)
                      TRAJ_ERR_CONFIG);
 }
 
+/* Entering a transfer late (start-up or a clock jump into its middle) does not rush the foot
+ * to the landing point: it stays down for that step, and the next step is a normal one. */
+static void late_transfer_is_skipped_not_rushed(void **state)
+{
+    (void)state;
+    const traj_cmd_t *cmd = &cmd_cases[0].cmd;
+    traj_leg_t st;
+    assert_int_equal(traj_leg_init(&st, &cfg_lf, cmd), TRAJ_OK);
+    gait_leg_t leg = {0.0f, 0.75f};
+    const float dt = 1e-3f;
+    float prev[3] = {st.foot[0], st.foot[1], st.foot[2]};
+    float top = -1.0f;
+    for (unsigned k = 0; k < 1200u; k++) {
+        /* start at gait phase 0.12: half way through leg 0's transfer */
+        float phase = 0.12f + (float)k * dt;
+        gait_timing_t tm;
+        gait_leg_timing(leg, phase, &tm);
+        float foot[3];
+        assert_int_equal(traj_update(&st, &cfg_lf, &tm, cmd, 1.0f, dt, foot), TRAJ_OK);
+        float step = sqrtf((foot[0] - prev[0]) * (foot[0] - prev[0]) +
+                           (foot[1] - prev[1]) * (foot[1] - prev[1]) +
+                           (foot[2] - prev[2]) * (foot[2] - prev[2]));
+        /* No dash: the catch-up step after the skipped one covers at most a cycle's travel. */
+        float bound = traj_transfer_speed_bound(cmd->vx * 1.0f, cmd->vx, cmd->step_height, 0.25f);
+        assert_true(step <= bound * dt);
+        if (phase < 0.25f) {
+            assert_float_equal(foot[2], -cmd->body_height, 1e-6f); /* stayed down */
+        }
+        if (phase > 1.0f && phase < 1.25f) {
+            top = fmaxf(top, foot[2]);
+        }
+        memcpy(prev, foot, sizeof prev);
+    }
+    /* the next transfer lifted the foot by the step height */
+    assert_float_equal(top, -cmd->body_height + cmd->step_height, 1e-3f);
+}
+
+/* Any mix of good and bad commands, timings and time steps: the foot target is always
+ * finite, and bounded once the garbage stops (no state is poisoned). */
+static void garbage_never_poisons_the_state(void **state)
+{
+    (void)state;
+    static const float bad[] = {NAN, INFINITY, -INFINITY, 1e30f, -1e30f, -1.0f, 0.0f, 2.0f};
+    const unsigned nb = (unsigned)(sizeof bad / sizeof bad[0]);
+    loco_rng_t r = {0x7a3e0001ull};
+    traj_leg_t st;
+    traj_cmd_t good = cmd_cases[3].cmd;
+    assert_int_equal(traj_leg_init(&st, &cfg_lf, &good), TRAJ_OK);
+    const unsigned n = 200000u / (unsigned)LEG_TEST_SCALE;
+    float phase = 0.0f;
+    for (unsigned k = 0; k < n; k++) {
+        traj_cmd_t cmd = good;
+        gait_timing_t tm;
+        phase += 0.002f;
+        gait_leg_t leg = {0.1f, 0.6f};
+        gait_leg_timing(leg, phase, &tm);
+        float dt = 0.002f;
+        float period = 1.0f;
+        uint64_t pick = loco_rng_next(&r);
+        if (k < n / 2u && (pick & 7u) == 0u) {
+            float v = bad[(pick >> 8) % nb];
+            switch ((pick >> 16) % 9u) {
+            case 0:
+                cmd.vx = v;
+                break;
+            case 1:
+                cmd.yaw_rate = v;
+                break;
+            case 2:
+                cmd.body_height = v;
+                break;
+            case 3:
+                cmd.step_height = v;
+                break;
+            case 4:
+                tm.step_phase = v;
+                break;
+            case 5:
+                tm.duty = v;
+                break;
+            case 6:
+                tm.progress = v;
+                break;
+            case 7:
+                dt = v;
+                break;
+            default:
+                period = v;
+                break;
+            }
+        }
+        float foot[3];
+        (void)traj_update(&st, &cfg_lf, &tm, &cmd, period, dt, foot);
+        for (int i = 0; i < 3; i++) {
+            if (!isfinite(foot[i])) {
+                fail_msg("step %u: foot[%d] not finite", k, i);
+            }
+        }
+        if (k > n / 2u + 2000u) {
+            /* back on good input for > 2 cycles: feet near their strokes again */
+            assert_true(fabsf(foot[0] - cfg_lf.neutral[0]) < 0.5f);
+            assert_true(fabsf(foot[1] - cfg_lf.neutral[1]) < 0.5f);
+            assert_true(foot[2] > -0.31f && foot[2] < -0.2f);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -310,6 +419,8 @@ int main(void)
         cmocka_unit_test(bad_input_is_refused),
         cmocka_unit_test(body_height_is_rate_limited),
         cmocka_unit_test(stances_are_footholds),
+        cmocka_unit_test(late_transfer_is_skipped_not_rushed),
+        cmocka_unit_test(garbage_never_poisons_the_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

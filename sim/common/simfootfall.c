@@ -40,6 +40,16 @@ void ff_restart(ff_t *ff, double t_from)
     }
 }
 
+void ff_fold(ff_t *ff)
+{
+    ff->fold = true;
+    if (ff->plot != NULL) {
+        ff->plot->x_from = 0.0;
+        ff->plot->x_to = 1.0;
+        ff->plot->n_marks = 0;
+    }
+}
+
 double ff_phase_at(const ff_t *ff, double t)
 {
     if (!ff->have_clock) {
@@ -60,7 +70,7 @@ static void ff_clock(ff_t *ff, const proto_frame_t *f, double t)
     ff->clock_phase = c.phase;
     ff->clock_rate = c.mode == PROTO_CLOCK_RUN ? c.phase_rate : 0.0;
     ff->gait = c.gait;
-    if (ff->plot != NULL && t >= ff->t_from && t <= ff->t_to) {
+    if (ff->plot != NULL && !ff->fold && t >= ff->t_from && t <= ff->t_to) {
         /* a cycle starts where the phase wraps */
         if (isfinite(ff->plot_prev_phase) && c.phase < ff->plot_prev_phase - 0.5 &&
             ff->plot->n_marks < PLOT_MAX_MARKS) {
@@ -101,10 +111,17 @@ static void ff_leg_state(ff_t *ff, const proto_frame_t *f, double t)
                 l->support_cycles += (tc - l->change_t) * ff->clock_rate;
                 l->n_support++;
             }
-            if (ff->plot != NULL && isfinite(l->change_t)) {
-                (void)plot_add_support(ff->plot, node - 1, l->change_t, tc, false);
-            }
-            if (ff->plot != NULL) {
+            if (ff->plot != NULL && ff->fold) {
+                if (in && isfinite(l->change_t) && l->change_t >= ff->t_from && isfinite(ph)) {
+                    double pa = ff_phase_at(ff, l->change_t);
+                    (void)plot_add_support(ff->plot, node - 1, pa,
+                                           pa + (tc - l->change_t) * ff->clock_rate, true);
+                    plot_add_lift(ff->plot, node - 1, ph);
+                }
+            } else if (ff->plot != NULL) {
+                if (isfinite(l->change_t)) {
+                    (void)plot_add_support(ff->plot, node - 1, l->change_t, tc, false);
+                }
                 plot_add_lift(ff->plot, node - 1, tc);
             }
         }
@@ -131,7 +148,7 @@ void ff_feed(ff_t *ff, const proto_frame_t *f, double t)
 
 void ff_finish(ff_t *ff)
 {
-    if (ff->plot == NULL) {
+    if (ff->plot == NULL || ff->fold) {
         return;
     }
     for (int i = 0; i < ff->n_legs; i++) {

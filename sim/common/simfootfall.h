@@ -32,11 +32,16 @@ typedef struct ff {
     ff_leg_t legs[PROF_MAX_LEGS];
     plot_footfall_t *plot; /* when not NULL, support bars over time are drawn into it */
     double plot_prev_phase;
+    bool fold; /* plot over one gait cycle (x = gait phase) instead of over time */
 } ff_t;
 
 /* Prepares an analysis of legs 0..n_legs-1 (node ids 1..n_legs) over [t_from, t_to]. plot may
  * be NULL; otherwise its rows get the names and bars over time (x in seconds). */
 void ff_init(ff_t *ff, int n_legs, double t_from, double t_to, plot_footfall_t *plot);
+
+/* Folds the plot onto one gait cycle, the lecture's diagram: every support of the window is
+ * drawn at the gait phases it spanned, every lift-off at its phase. Call after ff_init. */
+void ff_fold(ff_t *ff);
 
 /* Moves the start of the analysis window to t_from and forgets the steps measured so far
  * (the stages seen are kept, so the next change is measured). */

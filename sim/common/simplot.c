@@ -91,8 +91,14 @@ static void plot_axis(svg_t *s, double x0, double x1, double y, double from, dou
 }
 
 /* Phases are written as the lecture writes them: ".25", ".0". */
-static void plot_phase_label(char *buf, size_t len, double v)
+static void plot_phase_label(char *buf, size_t len, double v, bool cyclic)
 {
+    if (cyclic) { /* a phase of .998 is printed as .0, not 1.0 */
+        v -= floor(v);
+        if (v >= 0.995) {
+            v = 0.0;
+        }
+    }
     char tmp[16];
     (void)snprintf(tmp, sizeof tmp, "%.2f", v);
     size_t n = 0;
@@ -134,10 +140,10 @@ bool plot_footfall_svg(const plot_footfall_t *p, const char *path)
         char tr[16] = "-";
         char du[16] = "-";
         if (isfinite(r->trigger)) {
-            plot_phase_label(tr, sizeof tr, r->trigger);
+            plot_phase_label(tr, sizeof tr, r->trigger, true);
         }
         if (isfinite(r->duty)) {
-            plot_phase_label(du, sizeof du, r->duty);
+            plot_phase_label(du, sizeof du, r->duty, false);
         }
         (void)snprintf(buf, sizeof buf, "%s  %s", tr, du);
         svg_text(&s, PL_LEFT + PL_WIDTH + 10.0, yc + 4.0, 12.0, "start", "black", buf);

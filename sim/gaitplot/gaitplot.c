@@ -30,6 +30,8 @@ static void usage(FILE *out)
             "  -g, --gait NAME     library gait (walk, trot, tripod, ...)\n"
             "  -l, --log FILE      candump log ('-' = stdin): stages from LEG_STATE frames,\n"
             "                      gait phase from GAIT_CLOCK\n"
+            "  -f, --fold          log mode: fold the window onto one gait cycle (the lecture's\n"
+            "                      diagram, x = gait phase) instead of a time axis\n"
             "  -j, --joints        plot joint angles (LEG_STATE) instead of footfalls\n"
             "  -r, --robot NAME    robot profile for leg names and count (%s)\n"
             "  -n, --legs N        leg count (caterpillar/centipede, or logs of other robots)\n"
@@ -178,7 +180,7 @@ static int read_log(const char *path, log_frame_t **frames, size_t *n)
 }
 
 static int plot_log_footfall(const log_frame_t *fr, size_t n, const prof_t *prof, int legs,
-                             double from, double to, const char *check, double tol,
+                             double from, double to, bool fold, const char *check, double tol,
                              const char *title, const char *out)
 {
     static plot_footfall_t p;
@@ -186,13 +188,16 @@ static int plot_log_footfall(const log_frame_t *fr, size_t n, const prof_t *prof
     memset(&p, 0, sizeof p);
     int nl = legs > 0 ? legs : prof->n_legs;
     ff_init(&ff, nl, from, to, &p);
+    if (fold) {
+        ff_fold(&ff);
+    }
     for (size_t i = 0; i < n; i++) {
         ff_feed(&ff, &fr[i].f, fr[i].t);
     }
     ff_finish(&ff);
     (void)snprintf(p.title, sizeof p.title, "%s",
                    title != NULL ? title : gait_name((gait_id_t)ff.gait));
-    (void)snprintf(p.x_label, sizeof p.x_label, "time (s)");
+    (void)snprintf(p.x_label, sizeof p.x_label, "%s", fold ? "gait phase" : "time (s)");
     gait_t g;
     bool have_gait = false;
     if (check != NULL) {
@@ -317,21 +322,30 @@ static int plot_log_joints(const log_frame_t *fr, size_t n, const prof_t *prof, 
 int main(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"gait", required_argument, NULL, 'g'},   {"log", required_argument, NULL, 'l'},
-        {"joints", no_argument, NULL, 'j'},       {"robot", required_argument, NULL, 'r'},
-        {"legs", required_argument, NULL, 'n'},   {"waves", required_argument, NULL, 'w'},
-        {"duty", required_argument, NULL, 'd'},   {"from", required_argument, NULL, 'F'},
-        {"to", required_argument, NULL, 'T'},     {"check", required_argument, NULL, 'c'},
-        {"tol", required_argument, NULL, 'x'},    {"title", required_argument, NULL, 't'},
-        {"output", required_argument, NULL, 'o'}, {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, 'V'},      {NULL, 0, NULL, 0},
+        {"gait", required_argument, NULL, 'g'},
+        {"log", required_argument, NULL, 'l'},
+        {"joints", no_argument, NULL, 'j'},
+        {"robot", required_argument, NULL, 'r'},
+        {"fold", no_argument, NULL, 'f'},
+        {"legs", required_argument, NULL, 'n'},
+        {"waves", required_argument, NULL, 'w'},
+        {"duty", required_argument, NULL, 'd'},
+        {"from", required_argument, NULL, 'F'},
+        {"to", required_argument, NULL, 'T'},
+        {"check", required_argument, NULL, 'c'},
+        {"tol", required_argument, NULL, 'x'},
+        {"title", required_argument, NULL, 't'},
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
     };
     const char *gait = NULL, *log = NULL, *robot = NULL, *out = NULL, *title = NULL;
     const char *check = NULL;
-    bool joints = false;
+    bool joints = false, fold = false;
     double legs = 0, waves = 0, duty = NAN, from = -INFINITY, to = INFINITY, tol = 0.03;
     int c;
-    while ((c = getopt_long(argc, argv, "g:l:jr:n:w:d:c:t:o:hV", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "g:l:fjr:n:w:d:c:t:o:hV", opts, NULL)) != -1) {
         bool ok = true;
         switch (c) {
         case 'g':
@@ -342,6 +356,9 @@ int main(int argc, char **argv)
             break;
         case 'j':
             joints = true;
+            break;
+        case 'f':
+            fold = true;
             break;
         case 'r':
             robot = optarg;
@@ -434,7 +451,8 @@ int main(int argc, char **argv)
         } else if (joints) {
             rc = plot_log_joints(frames, n, &prof, (int)legs, from, to, title, out);
         } else {
-            rc = plot_log_footfall(frames, n, &prof, (int)legs, from, to, check, tol, title, out);
+            rc = plot_log_footfall(frames, n, &prof, (int)legs, from, to, fold, check, tol, title,
+                                   out);
         }
     }
     free(frames);

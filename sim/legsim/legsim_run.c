@@ -68,8 +68,10 @@ typedef struct ls {
     double height_seen;         /* body height of the last MOTION on the bus (0: none) */
     gait_t gait;
     ff_t ff;      /* footfall over the steady window of the segment */
-    ff_t ff_plot; /* footfall plot of the segment's last cycles */
+    ff_t ff_plot; /* footfall plot of the segment's last cycles, over time */
+    ff_t ff_fold; /* the same cycles folded onto one gait cycle */
     plot_footfall_t *plot;
+    plot_footfall_t *plot_fold;
     bool log_failed;
 } ls_t;
 
@@ -113,6 +115,9 @@ static void ls_tap(void *user, const proto_frame_t *f, uint64_t t_us)
     ff_feed(&s->ff, f, t);
     if (s->plot != NULL) {
         ff_feed(&s->ff_plot, f, t);
+    }
+    if (s->plot_fold != NULL) {
+        ff_feed(&s->ff_fold, f, t);
     }
     if ((f->flags & PROTO_FRAME_EXT) != 0u) {
         return;
@@ -224,6 +229,33 @@ static bool ls_params(ls_t *s, int i, char *err, size_t err_len)
 
 /* ---- segments ----------------------------------------------------------------------------- */
 
+/* Labels a footfall plot with the measured trigger and duty of each leg and writes it as
+ * DIR/footfall-NN-GAIT<suffix>.svg. */
+static void ls_write_plot(ls_t *s, const legsim_seg_t *g, plot_footfall_t *p, const char *suffix)
+{
+    for (int i = 0; i < s->n; i++) {
+        plot_row_t *r = &p->rows[i];
+        (void)snprintf(r->name, sizeof r->name, "%s", s->prof->legs[i].name);
+        double tr = NAN, du = NAN;
+        if (ff_leg_result(&s->ff, i, &tr, &du)) {
+            r->trigger = tr;
+            r->duty = du;
+        } else {
+            r->trigger = r->duty = NAN;
+        }
+    }
+    (void)snprintf(p->title, sizeof p->title, "%s, %.2f m/s, turn %.2f rad/s (from the log)",
+                   gait_name((gait_id_t)g->gait), g->vx, g->yaw_rate);
+    (void)snprintf(p->x_label, sizeof p->x_label, "%s",
+                   *suffix != '\0' ? "time (s)" : "gait phase");
+    char path[4096];
+    (void)snprintf(path, sizeof path, "%s/footfall-%02d-%s%s.svg", s->o->svg_dir, s->seg + 1,
+                   gait_name((gait_id_t)g->gait), suffix);
+    if (!plot_footfall_svg(p, path)) {
+        ls_break(s, "cannot write %s: %s", path, strerror(errno));
+    }
+}
+
 static void ls_seg_close(ls_t *s)
 {
     if (s->seg < 0) {
@@ -253,29 +285,14 @@ static void ls_seg_close(ls_t *s)
     }
     if (s->plot != NULL) {
         ff_finish(&s->ff_plot);
-        for (int i = 0; i < s->n; i++) {
-            plot_row_t *r = &s->plot->rows[i];
-            (void)snprintf(r->name, sizeof r->name, "%s", s->prof->legs[i].name);
-            double tr = NAN, du = NAN;
-            if (ff_leg_result(&s->ff, i, &tr, &du)) {
-                r->trigger = tr;
-                r->duty = du;
-            } else {
-                r->trigger = r->duty = NAN;
-            }
-        }
-        (void)snprintf(s->plot->title, sizeof s->plot->title,
-                       "%s, %.2f m/s, turn %.2f rad/s (from the log)", gait_name(g->gait), g->vx,
-                       g->yaw_rate);
-        (void)snprintf(s->plot->x_label, sizeof s->plot->x_label, "time (s)");
-        char path[4096];
-        (void)snprintf(path, sizeof path, "%s/footfall-%02d-%s.svg", s->o->svg_dir, s->seg + 1,
-                       gait_name(g->gait));
-        if (!plot_footfall_svg(s->plot, path)) {
-            ls_break(s, "cannot write %s: %s", path, strerror(errno));
-        }
+        ls_write_plot(s, g, s->plot, "-time");
         free(s->plot);
         s->plot = NULL;
+    }
+    if (s->plot_fold != NULL) {
+        ls_write_plot(s, g, s->plot_fold, "");
+        free(s->plot_fold);
+        s->plot_fold = NULL;
     }
 }
 
@@ -341,11 +358,16 @@ static bool ls_seg_open(ls_t *s, const scen_event_t *ev, int ev_index)
     double setup = LEGSIM_SETUP_US * 1e-6;
     ff_init(&s->ff, s->n, setup + g->steady_from, setup + g->t1, NULL);
     if (s->o->svg_dir != NULL) {
+        double from = g->t1 - 3.0 * g->period;
+        from = from < g->t0 ? g->t0 : from;
         s->plot = calloc(1, sizeof *s->plot);
         if (s->plot != NULL) {
-            double from = g->t1 - 3.0 * g->period;
-            from = from < g->t0 ? g->t0 : from;
             ff_init(&s->ff_plot, s->n, setup + from, setup + g->t1, s->plot);
+        }
+        s->plot_fold = calloc(1, sizeof *s->plot_fold);
+        if (s->plot_fold != NULL) {
+            ff_init(&s->ff_fold, s->n, setup + from, setup + g->t1, s->plot_fold);
+            ff_fold(&s->ff_fold);
         }
     }
     return true;
@@ -737,6 +759,8 @@ int legsim_run(const legsim_opts_t *o, legsim_result_t *res)
     ls_seg_close(s);
     free(s->plot);
     s->plot = NULL;
+    free(s->plot_fold);
+    s->plot_fold = NULL;
     if (rc == 0 && !res->ok) {
         rc = 1;
     }

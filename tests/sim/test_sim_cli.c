@@ -130,6 +130,12 @@ static void test_tools_on_a_run(void **state)
                          gaitplot, dir, dir),
                      1);
     expect_in("out.txt", "MISMATCH");
+    assert_int_equal(
+        run("%s --log %s/run/legsim.log --from 3.5 --to 5 --fold --check trot -o %s/f.svg",
+            gaitplot, dir, dir),
+        0);
+    expect_in("f.svg", ">gait phase</text>");
+    expect_in("run/footfall-01-trot-time.svg", ">time (s)</text>");
     assert_int_equal(run("%s --log %s/run/legsim.log --joints -o %s/j.svg", gaitplot, dir, dir), 0);
     expect_in("j.svg", "<polyline");
     /* legreplay: deterministic, equal to the recording, bad lines located */

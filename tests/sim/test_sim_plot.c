@@ -110,9 +110,18 @@ static void test_footfall_measured(void **state)
     size_t n = fread(buf, 1, sizeof buf - 1, fp);
     buf[n] = '\0';
     (void)fclose(fp);
-    (void)remove(path);
     assert_non_null(strstr(buf, "a &lt;test&gt; &amp; more"));
     assert_non_null(strstr(buf, ">.3  .6</text>"));
+    p.rows[0].trigger = 0.998; /* phases wrap: .998 reads .0 */
+    p.rows[0].duty = 1.0;
+    assert_true(plot_footfall_svg(&p, path));
+    fp = fopen(path, "r");
+    assert_non_null(fp);
+    n = fread(buf, 1, sizeof buf - 1, fp);
+    buf[n] = '\0';
+    (void)fclose(fp);
+    (void)remove(path);
+    assert_non_null(strstr(buf, ">.0  1.0</text>"));
     assert_non_null(strstr(buf, "</svg>\n"));
     /* the report before the first clock, and a leg with no step, have no result */
     ff_init(&ff, 1, 0.0, 1.0, NULL);

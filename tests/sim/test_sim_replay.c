@@ -125,6 +125,12 @@ static void test_replay_tripod(void **state)
     replay_all("hexapod", "at 0 gait tripod speed 0.1\nat 3 end", false);
 }
 
+static void test_replay_caterpillar(void **state)
+{
+    (void)state;
+    replay_all("caterpillar", "at 0 gait caterpillar speed 0.02\nat 4 end", false);
+}
+
 static void test_replay_faults(void **state)
 {
     (void)state;
@@ -208,6 +214,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_replay_walk_trot),
         cmocka_unit_test(test_replay_tripod),
+        cmocka_unit_test(test_replay_caterpillar),
         cmocka_unit_test(test_replay_faults),
         cmocka_unit_test(test_expect_reports_difference),
     };

@@ -212,10 +212,8 @@ static void test_expect_reports_difference(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_replay_walk_trot),
-        cmocka_unit_test(test_replay_tripod),
-        cmocka_unit_test(test_replay_caterpillar),
-        cmocka_unit_test(test_replay_faults),
+        cmocka_unit_test(test_replay_walk_trot),          cmocka_unit_test(test_replay_tripod),
+        cmocka_unit_test(test_replay_caterpillar),        cmocka_unit_test(test_replay_faults),
         cmocka_unit_test(test_expect_reports_difference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -163,6 +163,46 @@ static void test_stream_binary(void **state)
     assert_int_equal(sc.n_events, 0);
 }
 
+/* Random lines from the scenario's own words, numbers and junk: each is either taken or
+ * refused with "file:line: reason", and a refused line changes nothing. */
+static void test_random_lines(void **state)
+{
+    (void)state;
+    static const char *const words[] = {
+        "at",     "gait", "walk",     "trot",  "speed", "vy",     "turn",        "period",
+        "fault",  "loss", "jitter",   "clear", "kill",  "estop",  "master_stop", "robot",
+        "legs",   "0",    "1.5",      "-2",    "1e9",   "nan",    "0x10",        "#",
+        "motion", "end",  "duration", "seed",  "\t",    "height", "step_height", "\xff"};
+    uint32_t x = 12345u;
+    for (int k = 0; k < 100000; k++) {
+        char line[256] = "";
+        size_t len = 0;
+        x = x * 1664525u + 1013904223u;
+        int n = (int)(x >> 28);
+        for (int i = 0; i < n; i++) {
+            x = x * 1664525u + 1013904223u;
+            const char *w = words[(x >> 16) % (sizeof words / sizeof words[0])];
+            int m = snprintf(line + len, sizeof line - len, "%s%s", i ? " " : "", w);
+            len += (size_t)m;
+        }
+        scen_t sc;
+        scen_init(&sc);
+        assert_true(scen_parse_line(&sc, "robot quadruped", "f", 1, lookup, NULL, 0));
+        scen_t before = sc;
+        char err[SCEN_ERR_LEN] = "";
+        if (!scen_parse_line(&sc, line, "r.scn", 7, lookup, err, sizeof err)) {
+            if (strncmp(err, "r.scn:7: ", 9) != 0 || strlen(err) < 12) {
+                fail_msg("line '%s': message '%s'", line, err);
+            }
+            assert_memory_equal(&before, &sc, sizeof sc);
+        } else if (sc.n_events == 1) {
+            const scen_event_t *ev = &sc.events[0];
+            assert_true(ev->t >= 0.0 && isfinite(ev->t));
+            assert_int_equal(ev->line, 7);
+        }
+    }
+}
+
 static void test_finish_checks(void **state)
 {
     (void)state;
@@ -192,7 +232,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_good_file),           cmocka_unit_test(test_bad_lines),
         cmocka_unit_test(test_stream_reports_line), cmocka_unit_test(test_stream_binary),
-        cmocka_unit_test(test_finish_checks),
+        cmocka_unit_test(test_random_lines),        cmocka_unit_test(test_finish_checks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -123,6 +123,22 @@ static void estop_from_walking_and_reset(void **state)
     assert_true(h->step_max <= 0.008f + 1e-6f);
 }
 
+/* Another leg stopping itself (ESTOP with its own id) stops this one too. */
+static void estop_from_another_leg(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    assert_true(h_start(h, PROTO_GAIT_TROT, 2.0, 3500000));
+    proto_estop_t e = {PROTO_ESTOP_NODE};
+    proto_frame_t f;
+    assert_int_equal(proto_pack_estop(5, &e, &f), PROTO_OK);
+    uint64_t t_sent = h->now_us;
+    assert_int_equal(sim_master_raw(&h->master, &f), HAL_OK);
+    h_run(h, 3000);
+    assert_true(h_change_time(h, 0, NODE_ESTOP, t_sent) <= t_sent + TICK);
+    assert_false(h->port[0]->stats.joints_enabled);
+}
+
 static void stop_goes_to_preop_at_neutral(void **state)
 {
     (void)state;
@@ -274,6 +290,17 @@ static void bus_off_and_rx_overflow(void **state)
 {
     (void)state;
     harness_t *h = one_leg();
+    /* Error-passive through the state callback the node registered: EMCY set, then cleared. */
+    uint32_t set0 = h->emcy_set, clr0 = h->emcy_clear;
+    sim_port_set_can_state(h->port[0], HAL_CAN_ERROR_PASSIVE);
+    h_run(h, 2000);
+    assert_true((st().error & NODE_ERR_CAN_PASSIVE) != 0u);
+    sim_port_set_can_state(h->port[0], HAL_CAN_ERROR_ACTIVE);
+    h_run(h, 2000);
+    assert_true((st().error & NODE_ERR_CAN_PASSIVE) == 0u);
+    assert_int_equal(h->emcy_set - set0, 1);
+    assert_int_equal(h->emcy_clear - clr0, 1);
+    /* Bus-off found by polling alone (callback removed): recovery requested, latched. */
     hal_t hal = sim_port_hal(h->port[0]);
     hal.ops->can_set_state_callback(hal.ctx, NULL, NULL);
     sim_port_set_can_state(h->port[0], HAL_CAN_BUS_OFF);
@@ -320,6 +347,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(boot_and_start),
         cmocka_unit_test(estop_from_walking_and_reset),
+        cmocka_unit_test(estop_from_another_leg),
         cmocka_unit_test(stop_goes_to_preop_at_neutral),
         cmocka_unit_test(joint_fault_latches_until_cleared),
         cmocka_unit_test(param_service_over_can),

@@ -590,7 +590,7 @@ static void ls_check_nodes(ls_t *s)
             ls_break(s, "leg %s (node %d) entered state %d with no fault injected (error 0x%04X)",
                      s->prof->legs[i].name, prof_node_id(i), (int)st.state, st.error);
         }
-        s->res->final_state[i] = (int)st.state;
+        s->res->final_state[i] = l->alive ? (int)st.state : -1;
     }
 }
 
@@ -781,7 +781,7 @@ static const char *ls_state_name(int st)
 {
     static const char *const names[] = {"INIT", "PREOP", "STANDING", "WALKING",
                                         "SAFE", "FAULT", "ESTOP"};
-    return st >= 0 && st < 7 ? names[st] : "?";
+    return st >= 0 && st < 7 ? names[st] : (st == -1 ? "DEAD" : "?");
 }
 
 void legsim_print_metrics(FILE *out, const legsim_opts_t *o, const legsim_result_t *res)

@@ -6,7 +6,7 @@ if(NOT LEG_NODE_SOURCES)
 endif()
 add_library(legreplaycore STATIC replay_run.c)
 target_include_directories(legreplaycore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(legreplaycore PUBLIC legsimcommon legfw leghal_replay legproto_host)
+target_link_libraries(legreplaycore PUBLIC legsimcommon legfw leghal_replay leghal_sim legproto_host)
 
 add_executable(legreplay legreplay.c)
 target_link_libraries(legreplay PRIVATE legreplaycore)

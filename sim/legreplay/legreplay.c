@@ -43,12 +43,18 @@ static void usage(FILE *out)
             "  -p, --param NAME=VAL   start from a saved parameter set: the defaults with this\n"
             "                         node parameter changed (repeatable; names as in\n"
             "                         firmware/param.h, e.g. thigh=0.25, jmin[0]=-1.5)\n"
+            "  -s, --stamp WHEN       time stamp of the output frames: 'send' (default), the tick\n"
+            "                         at which the node sent the frame, or 'bus', its end of\n"
+            "                         frame on the recorded bus: after the recorded traffic\n"
+            "                         that held the bus first, as hal/sim would have sent it\n"
+            "      --bitrate B        bit rate of the recorded bus for --stamp bus (1000000)\n"
             "  -o, --output FILE      output log (default: stdout)\n"
             "  -x, --expect FILE      compare the output with the frames this node sent in FILE\n"
             "                         and report the first difference with line numbers\n"
             "  -t, --tolerance S      timing tolerance of the comparison, seconds (default\n"
             "                         0.01: a recording stamps frames when they leave the\n"
-            "                         bus, the replay when the node sends them)\n"
+            "                         bus, --stamp send when the node sends them; with\n"
+            "                         --stamp bus use 0)\n"
             "      --progress         progress bar on stderr (default: when it is a terminal)\n"
             "      --no-progress      no progress bar\n"
             "  -h, --help             this text\n"
@@ -125,29 +131,25 @@ static bool num(const char *s, double lo, double hi, double *out)
 int main(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"node", required_argument, NULL, 'n'},
-        {"robot", required_argument, NULL, 'r'},
-        {"legs", required_argument, NULL, 'L'},
-        {"leg-index", required_argument, NULL, 'I'},
-        {"tick-us", required_argument, NULL, 'K'},
-        {"start", required_argument, NULL, 'S'},
-        {"store-bytes", required_argument, NULL, 'B'},
-        {"output", required_argument, NULL, 'o'},
-        {"expect", required_argument, NULL, 'x'},
-        {"tolerance", required_argument, NULL, 't'},
-        {"progress", no_argument, NULL, 'P'},
-        {"no-progress", no_argument, NULL, 'Q'},
-        {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, 'V'},
-        {NULL, 0, NULL, 0},
+        {"node", required_argument, NULL, 'n'},        {"robot", required_argument, NULL, 'r'},
+        {"legs", required_argument, NULL, 'L'},        {"leg-index", required_argument, NULL, 'I'},
+        {"tick-us", required_argument, NULL, 'K'},     {"start", required_argument, NULL, 'S'},
+        {"store-bytes", required_argument, NULL, 'B'}, {"output", required_argument, NULL, 'o'},
+        {"param", required_argument, NULL, 'p'},       {"stamp", required_argument, NULL, 's'},
+        {"bitrate", required_argument, NULL, 'R'},     {"expect", required_argument, NULL, 'x'},
+        {"tolerance", required_argument, NULL, 't'},   {"progress", no_argument, NULL, 'P'},
+        {"no-progress", no_argument, NULL, 'Q'},       {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},           {NULL, 0, NULL, 0},
     };
     double node = 0, legs = 0, leg_index = -1, tick = 1000, start = 0, store = 1024, tol = 0.01;
     const char *robot = NULL, *output = NULL, *expect = NULL;
     int progress = -1;
+    bool bus_stamp = false;
+    double bitrate = 1000000;
     const char *params[MAX_PARAMS];
     int n_params = 0;
     int c;
-    while ((c = getopt_long(argc, argv, "n:r:o:x:t:p:hV", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "n:r:o:x:t:p:s:hV", opts, NULL)) != -1) {
         bool ok = true;
         switch (c) {
         case 'n':
@@ -173,6 +175,13 @@ int main(int argc, char **argv)
             break;
         case 'o':
             output = optarg;
+            break;
+        case 's':
+            ok = strcmp(optarg, "bus") == 0 || strcmp(optarg, "send") == 0;
+            bus_stamp = strcmp(optarg, "bus") == 0;
+            break;
+        case 'R':
+            ok = num(optarg, 10000, 1000000, &bitrate) && bitrate == floor(bitrate);
             break;
         case 'p':
             ok = n_params < MAX_PARAMS;
@@ -238,6 +247,8 @@ int main(int argc, char **argv)
     o.tick_us = (uint32_t)tick;
     o.start_ns = (uint64_t)llround(start * 1e9);
     o.store_bytes = (size_t)store;
+    o.bus_stamp = bus_stamp;
+    o.bitrate = (uint32_t)bitrate;
     o.progress = progress < 0 ? isatty(STDERR_FILENO) != 0 : progress == 1;
     static uint8_t image[1024];
     if (n_params > 0) {

@@ -12,13 +12,112 @@
 #include "node.h"
 #include "proto_log_io.h"
 #include "replay_port.h"
+#include "sim_bus.h"
+
+/* Bus stamping (--stamp bus). The recording fixes when every other frame held the bus; a
+ * frame of the replayed node waits in its FIFO (as in hal/sim) and goes at the first moment
+ * at or after it was sent when the bus is free and no recorded frame starts: where it went in
+ * the recording, if the node behaves as it did. A frame is placed once the log has been read
+ * far enough that no unread frame can start before it. */
+#define RR_PENDING 4096u /* frames of the node waiting for the bus */
+#define RR_OTHERS  4096u /* recorded frames of others not yet behind the bus time */
+
+typedef struct rr_slot {
+    proto_frame_t f;
+    uint64_t t0_ns; /* pending: ready time; others: start of frame */
+    uint64_t t1_ns; /* others: end of frame */
+} rr_slot_t;
 
 typedef struct rr_ctx {
     FILE *out;
     const char *iface;
     uint64_t frames_out;
     bool write_failed;
+    bool overflow;
+    /* bus stamping */
+    bool bus;
+    uint32_t bitrate;
+    uint64_t max_frame_ns; /* longest classic frame on this bus */
+    uint64_t bus_free_ns;  /* end of the last transmission placed or recorded */
+    uint64_t conflicts;
+    uint32_t np, p_head;
+    rr_slot_t pend[RR_PENDING];
+    uint32_t no, o_head;
+    rr_slot_t others[RR_OTHERS];
 } rr_ctx_t;
+
+static rr_ctx_t rr_ctx;
+
+static uint64_t rr_frame_ns(const rr_ctx_t *c, const proto_frame_t *f)
+{
+    return (uint64_t)sim_frame_bits_exact(f) * 1000000000ull / c->bitrate;
+}
+
+static void rr_write(rr_ctx_t *c, const proto_frame_t *f, uint64_t t_ns)
+{
+    if (c->out == NULL || c->write_failed) {
+        return;
+    }
+    proto_log_frame_t lf;
+    proto_log_from_frame(f, t_ns / 1000000000u, (uint32_t)(t_ns % 1000000000u), c->iface, &lf);
+    if (proto_log_write(c->out, &lf) != 0) {
+        c->write_failed = true;
+    }
+}
+
+/* Places the node's waiting frames that can be placed; horizon: every recorded frame that
+ * ends at or before it has been seen (UINT64_MAX at the end of the log). */
+static void rr_place(rr_ctx_t *c, uint64_t horizon)
+{
+    while (c->np > 0u) {
+        rr_slot_t *h = &c->pend[c->p_head];
+        uint64_t start = h->t0_ns > c->bus_free_ns ? h->t0_ns : c->bus_free_ns;
+        if (c->no > 0u && c->others[c->o_head].t0_ns <= start) {
+            /* a recorded frame took the bus first (or won the arbitration at start) */
+            const rr_slot_t *o = &c->others[c->o_head];
+            if (o->t1_ns > c->bus_free_ns) {
+                c->bus_free_ns = o->t1_ns;
+            }
+            c->o_head = (c->o_head + 1u) % RR_OTHERS;
+            c->no--;
+            continue;
+        }
+        if (c->no == 0u && horizon != UINT64_MAX && start + c->max_frame_ns > horizon) {
+            return; /* an unread frame could still start before this one */
+        }
+        uint64_t end = start + rr_frame_ns(c, &h->f);
+        if (c->no > 0u && c->others[c->o_head].t0_ns < end) {
+            c->conflicts++; /* the recording had another frame here: the node differs */
+        }
+        rr_write(c, &h->f, end);
+        c->bus_free_ns = end;
+        c->p_head = (c->p_head + 1u) % RR_PENDING;
+        c->np--;
+    }
+    /* nothing waits: recorded frames that ended by the horizon only move the bus time */
+    while (c->no > 0u && c->others[c->o_head].t1_ns <= horizon) {
+        if (c->others[c->o_head].t1_ns > c->bus_free_ns) {
+            c->bus_free_ns = c->others[c->o_head].t1_ns;
+        }
+        c->o_head = (c->o_head + 1u) % RR_OTHERS;
+        c->no--;
+    }
+}
+
+/* A recorded frame of another sender, in log order. */
+static void rr_other(rr_ctx_t *c, const proto_frame_t *f, uint64_t end_ns)
+{
+    if (c->no == RR_OTHERS) {
+        c->overflow = true;
+        return;
+    }
+    rr_slot_t *o = &c->others[(c->o_head + c->no) % RR_OTHERS];
+    uint64_t d = rr_frame_ns(c, f);
+    o->f = *f;
+    o->t0_ns = end_ns > d ? end_ns - d : 0u;
+    o->t1_ns = end_ns;
+    c->no++;
+}
 
 void rr_opts_default(rr_opts_t *o, uint8_t node_id, uint8_t leg_count)
 {
@@ -54,14 +153,18 @@ static void rr_tx(void *user, const proto_frame_t *f, uint64_t t_us)
 {
     rr_ctx_t *c = user;
     c->frames_out++;
-    if (c->out == NULL || c->write_failed) {
+    if (!c->bus) {
+        rr_write(c, f, t_us * 1000u);
         return;
     }
-    proto_log_frame_t lf;
-    proto_log_from_frame(f, t_us / 1000000u, (uint32_t)(t_us % 1000000u) * 1000u, c->iface, &lf);
-    if (proto_log_write(c->out, &lf) != 0) {
-        c->write_failed = true;
+    if (c->np == RR_PENDING) {
+        c->overflow = true;
+        return;
     }
+    rr_slot_t *p = &c->pend[(c->p_head + c->np) % RR_PENDING];
+    p->f = *f;
+    p->t0_ns = t_us * 1000u;
+    c->np++;
 }
 
 static node_t rr_node;
@@ -92,8 +195,15 @@ static void rr_progress(const rr_opts_t *o, FILE *in, const rr_stats_t *st, bool
 int rr_run(const rr_opts_t *o, FILE *in, const char *name, FILE *out, rr_stats_t *st)
 {
     memset(st, 0, sizeof *st);
-    rr_ctx_t ctx = {out, o->iface, 0, false};
-    replay_port_init(&rr_port, o->store_bytes, rr_tx, &ctx);
+    rr_ctx_t *c = &rr_ctx;
+    memset(c, 0, sizeof *c);
+    c->out = out;
+    c->iface = o->iface;
+    c->bus = o->bus_stamp;
+    c->bitrate = o->bitrate > 0u ? o->bitrate : 1000000u;
+    proto_frame_t longest = {0x7FFu, 8u, 0u, {0}};
+    c->max_frame_ns = 2u * rr_frame_ns(c, &longest); /* stuffing can add up to a fifth */
+    replay_port_init(&rr_port, o->store_bytes, rr_tx, c);
     if (o->store_image != NULL &&
         !replay_port_load_store(&rr_port, o->store_image, o->store_image_len)) {
         (void)snprintf(st->err, sizeof st->err,
@@ -139,6 +249,10 @@ int rr_run(const rr_opts_t *o, FILE *in, const char *name, FILE *out, rr_stats_t
             st->own++;
             continue;
         }
+        if (c->bus) {
+            rr_other(c, &f, t_ns);
+            rr_place(c, t_ns);
+        }
         if (t_ns < start_us * 1000u) {
             continue; /* before the node existed */
         }
@@ -163,11 +277,22 @@ int rr_run(const rr_opts_t *o, FILE *in, const char *name, FILE *out, rr_stats_t
         st->ticks++;
         next_tick_ns += tick_ns;
     }
+    if (c->bus) {
+        rr_place(c, UINT64_MAX);
+    }
     if (o->progress) {
         rr_progress(o, in, st, true);
     }
-    st->frames_out = ctx.frames_out;
-    if (ctx.write_failed || (out != NULL && fflush(out) != 0)) {
+    st->frames_out = c->frames_out;
+    st->bus_conflicts = c->conflicts;
+    if (c->overflow) {
+        (void)snprintf(st->err, sizeof st->err,
+                       "more than %u frames waiting for the bus: the node sends faster than "
+                       "the recorded bus carried",
+                       RR_PENDING);
+        return -1;
+    }
+    if (c->write_failed || (out != NULL && fflush(out) != 0)) {
         (void)snprintf(st->err, sizeof st->err, "writing the output log failed");
         return -1;
     }

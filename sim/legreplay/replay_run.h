@@ -14,12 +14,14 @@ typedef struct rr_opts {
     uint8_t node_id;   /* 1..127 */
     uint8_t leg_index; /* place in the gait's leg order */
     uint8_t leg_count;
-    uint32_t tick_us;           /* control tick (must match the recording) */
-    uint64_t start_ns;          /* node_init time on the log's clock (legsim: 0) */
-    size_t store_bytes;         /* erased parameter store (legsim: 1024) */
-    const char *iface;          /* interface name written into the output log */
-    bool progress;              /* progress bar on stderr */
-    uint64_t total_bytes;       /* size of the input for the progress bar (0: unknown) */
+    uint32_t tick_us;     /* control tick (must match the recording) */
+    uint64_t start_ns;    /* node_init time on the log's clock (legsim: 0) */
+    size_t store_bytes;   /* erased parameter store (legsim: 1024) */
+    const char *iface;    /* interface name written into the output log */
+    bool progress;        /* progress bar on stderr */
+    uint64_t total_bytes; /* size of the input for the progress bar (0: unknown) */
+    bool bus_stamp;       /* stamp output frames with their end of frame on the recorded bus */
+    uint32_t bitrate;     /* bit/s of that bus (bus_stamp) */
     const uint8_t *store_image; /* parameter image in the store at init (NULL: erased) */
     size_t store_image_len;
 } rr_opts_t;
@@ -32,8 +34,9 @@ typedef struct rr_stats {
     uint64_t skipped_fd; /* CAN FD frames (not part of the protocol) */
     uint64_t frames_out; /* frames the node sent in the replay */
     uint64_t ticks;
-    uint64_t end_ns; /* time of the last frame of the log */
-    char err[256];   /* why the run failed */
+    uint64_t end_ns;        /* time of the last frame of the log */
+    uint64_t bus_conflicts; /* --stamp bus: frames placed where the recording had another */
+    char err[256];          /* why the run failed */
 } rr_stats_t;
 
 /* Defaults: tick 1000 us, start 0, store 1024 bytes, iface "can0", no progress. */

@@ -41,7 +41,7 @@ static void bench_replay(void **state)
     char *text = st_slurp(log, &n);
     (void)fclose(log);
     const int rounds = 5;
-    double best_parse = 1e9, best_replay = 1e9;
+    double best_parse = 1e9, best_replay = 1e9, best_bus = 1e9;
     uint64_t frames = 0, out_frames = 0, ticks = 0;
     for (int r = 0; r < rounds; r++) {
         FILE *in = fmemopen(text, n, "r");
@@ -72,6 +72,18 @@ static void bench_replay(void **state)
         best_replay = t1 - t0 < best_replay ? t1 - t0 : best_replay;
         out_frames = st.frames_out;
         ticks = st.ticks;
+
+        in = fmemopen(text, n, "r");
+        out = fopen("/dev/null", "w");
+        assert_non_null(out);
+        o.bus_stamp = true;
+        o.bitrate = 1000000u;
+        t0 = now_s();
+        assert_int_equal(rr_run(&o, in, "mem", out, &st), 0);
+        t1 = now_s();
+        (void)fclose(in);
+        (void)fclose(out);
+        best_bus = t1 - t0 < best_bus ? t1 - t0 : best_bus;
     }
     double sim_s = res.sim_time;
     print_message("replay of a %.0f s quadruped log (%llu frames, %llu node ticks, %llu frames "
@@ -80,6 +92,7 @@ static void bench_replay(void **state)
                   (unsigned long long)out_frames, rounds);
     print_message("  legreplay engine: %.0f frames/s (%.0fx real time)\n",
                   (double)frames / best_replay, sim_s / best_replay);
+    print_message("  legreplay engine, --stamp bus: %.0f frames/s\n", (double)frames / best_bus);
     print_message("  log parsing alone: %.0f frames/s; replay / parsing = %.3f\n",
                   (double)frames / best_parse, best_parse / best_replay);
     print_message("  goal: >= 1000000 frames/s\n");

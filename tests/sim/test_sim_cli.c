@@ -150,7 +150,13 @@ static void test_tools_on_a_run(void **state)
             run("%s -n %d %s/run/legsim.log --expect %s/run/legsim.log", legreplay, node, dir, dir),
             0);
         expect_in("err.txt", "agree");
+        /* stamped on the recorded bus: the node's own lines of the recording, exactly */
+        assert_int_equal(run("%s -n %d %s/run/legsim.log --stamp bus -o %s/s.log --expect "
+                             "%s/run/legsim.log -t 0",
+                             legreplay, node, dir, dir, dir),
+                         0);
     }
+    assert_int_equal(run("%s -n 1 %s/run/legsim.log --stamp air", legreplay, dir), 2);
     assert_int_equal(run("%s %s/run/legsim.log", legreplay, dir), 2);
     /* a saved parameter set: the defaults stored change nothing, a bad value is refused */
     assert_int_equal(run("%s -n 1 %s/run/legsim.log -p thigh=0.2 -p 'jmin[0]=-0.8' -o %s/p.log",

@@ -43,6 +43,36 @@ static unsigned states_seen(FILE *log, uint8_t node)
     return seen;
 }
 
+static proto_log_reader_t own_reader;
+
+/* The lines of the frames node `node` sent in the log, as the log has them. */
+static char *own_lines(FILE *log, uint8_t node, size_t *len, uint64_t *last_ns)
+{
+    rewind(log);
+    proto_log_reader_init(&own_reader, log, "legsim.log", PROTO_LOG_STOP);
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    assert_non_null(buf);
+    proto_log_frame_t lf;
+    while (proto_log_read(&own_reader, &lf) == 1) {
+        *last_ns = lf.ts_sec * 1000000000u + lf.ts_nsec;
+        proto_frame_t f;
+        if (!proto_log_to_frame(&lf, &f) || !rr_frame_is_from(&f, node)) {
+            continue;
+        }
+        if (cap - n < PROTO_LOG_LINE_MAX + 2) {
+            cap *= 2;
+            buf = realloc(buf, cap);
+            assert_non_null(buf);
+        }
+        size_t k = proto_log_format(&lf, buf + n, cap - n);
+        assert_true(k > 0);
+        n += k;
+    }
+    *len = n;
+    return buf;
+}
+
 /* The replay's frames must equal the recording's frame for frame (id, flags, data); the time
  * differs by the bus delay of the recording only. */
 #define TOL_NS 20000000u
@@ -95,7 +125,42 @@ static void replay_all(const char *robot, const char *text, bool expect_fault_ha
         if (cr != 0) {
             fail_msg("node %u: %s", node, msg);
         }
-        print_message("%s node %u: %s\n", robot, node, msg);
+        /* stamped on the recorded bus, the replay's lines are the recording's, byte for byte
+         * (frames the recording stopped before are after its last time) */
+        FILE *out3 = tmpfile();
+        assert_non_null(out3);
+        o.bus_stamp = true;
+        o.bitrate = 1000000u;
+        rewind(log);
+        assert_int_equal(rr_run(&o, log, "legsim.log", out3, &st), 0);
+        assert_int_equal(st.bus_conflicts, 0u);
+        o.bus_stamp = false;
+        rewind(out3);
+        size_t ne, ng;
+        uint64_t last_ns = 0;
+        char *exp = own_lines(log, node, &ne, &last_ns);
+        char *got = st_slurp(out3, &ng);
+        assert_true(ng >= ne);
+        if (memcmp(exp, got, ne) != 0) {
+            size_t k = 0;
+            while (exp[k] == got[k]) {
+                k++;
+            }
+            fail_msg("node %u: replay differs from the recording at byte %zu: '%.60s' vs '%.60s'",
+                     node, k, exp + k, got + k);
+        }
+        for (const char *p = got + ne; *p != '\0'; p = strchr(p, '\n') + 1) {
+            proto_log_frame_t lf;
+            size_t col;
+            const char *nl = strchr(p, '\n');
+            assert_int_equal(proto_log_parse(p, (size_t)(nl - p), &lf, &col), PROTO_LOG_OK);
+            assert_true(lf.ts_sec * 1000000000u + lf.ts_nsec > last_ns);
+        }
+        free(exp);
+        free(got);
+        (void)fclose(out3);
+        print_message("%s node %u: %s; %zu bytes identical with bus stamps\n", robot, node, msg,
+                      ne);
         if (expect_fault_handling) {
             /* the replayed node went through the same handling: SAFE after the master fell
              * silent, ESTOP, and back to WALKING */

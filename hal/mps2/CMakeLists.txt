@@ -1,0 +1,15 @@
+# qemu's mps2-an386 (Cortex-M4F): the runtime every TARGET test links (reset handler, vector
+# table, semihosting console, the cmocka subset) and the command ctest runs them with.
+add_library(leg_target_runtime OBJECT startup.c cmocka_lite.c)
+target_include_directories(leg_target_runtime SYSTEM PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(leg_target_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# libm last on the line: the core library needs sqrtf, atan2f, ... from newlib.
+target_link_libraries(leg_target_runtime INTERFACE m)
+leg_embedded_flags(leg_target_runtime)
+set(LEG_MPS2_LDSCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an386.ld)
+target_link_options(leg_target_runtime INTERFACE -T${LEG_MPS2_LDSCRIPT} -nostartfiles
+                    --specs=rdimon.specs)
+set_property(TARGET leg_target_runtime APPEND PROPERTY INTERFACE_LINK_DEPENDS ${LEG_MPS2_LDSCRIPT})
+
+set(LEG_TARGET_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run-qemu
+    CACHE STRING "Command that runs one target test image (qemu mps2-an386, semihosting)")

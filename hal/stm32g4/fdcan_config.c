@@ -148,3 +148,15 @@ int fdcan_filters_build(const hal_can_filter_t *filters, size_t n, fdcan_filter_
     *img = tmp;
     return HAL_OK;
 }
+
+uint32_t fdcan_backoff_ms(uint32_t bus_offs_in_a_row)
+{
+    if (bus_offs_in_a_row == 0u) {
+        return 0u;
+    }
+    uint32_t ms = 10u;
+    for (uint32_t i = 1u; i < bus_offs_in_a_row && ms < 1000u; i++) {
+        ms *= 2u;
+    }
+    return ms < 1000u ? ms : 1000u;
+}

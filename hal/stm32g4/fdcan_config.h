@@ -57,4 +57,9 @@ typedef struct fdcan_filter_image {
  * n > 0, HAL_ENOSPC when more filters of one kind than slots; *img is then unchanged. */
 int fdcan_filters_build(const hal_can_filter_t *filters, size_t n, fdcan_filter_image_t *img);
 
+/* Bus-off recovery backoff: how long to wait before rejoining the bus after the n-th bus-off
+ * in a row (n >= 1): 10 ms doubled each time, capped at 1 s, so a node with a broken
+ * transceiver cannot keep disturbing the bus. n = 0 gives 0. */
+uint32_t fdcan_backoff_ms(uint32_t bus_offs_in_a_row);
+
 #endif

@@ -9,3 +9,16 @@ foreach(t IN ITEMS fdcan_config servo_map pstore)
     target_link_libraries(test_g4_${t} PRIVATE m)
   endif()
 endforeach()
+
+# The node image's size report and budget check (the post-build step runs it too), and proof
+# that the check can fail: the same image against a 4 KiB / 1 KiB budget.
+if(CMAKE_CROSSCOMPILING AND TARGET leg_node_stm32g4)
+  set(check ${PROJECT_SOURCE_DIR}/hal/stm32g4/check-image)
+  add_test(NAME stm32g4.image-budget COMMAND ${check} $<TARGET_FILE:leg_node_stm32g4>
+                                             ${LEG_G4_FLASH_BUDGET} ${LEG_G4_RAM_BUDGET})
+  add_test(NAME stm32g4.image-budget-catches-overflow
+           COMMAND ${check} $<TARGET_FILE:leg_node_stm32g4> 4096 1024)
+  set_tests_properties(stm32g4.image-budget-catches-overflow PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(stm32g4.image-budget stm32g4.image-budget-catches-overflow
+                       PROPERTIES LABELS target)
+endif()

@@ -143,6 +143,18 @@ static void bad_filters_are_refused(void **state)
     assert_int_equal(img.n_std, 9); /* unchanged */
 }
 
+static void backoff_doubles_up_to_one_second(void **state)
+{
+    (void)state;
+    assert_int_equal(fdcan_backoff_ms(0), 0);
+    assert_int_equal(fdcan_backoff_ms(1), 10);
+    assert_int_equal(fdcan_backoff_ms(2), 20);
+    assert_int_equal(fdcan_backoff_ms(5), 160);
+    assert_int_equal(fdcan_backoff_ms(7), 640);
+    assert_int_equal(fdcan_backoff_ms(8), 1000);
+    assert_int_equal(fdcan_backoff_ms(0xFFFFFFFFu), 1000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -153,6 +165,7 @@ int main(void)
         cmocka_unit_test(filters_encode_id_and_mask),
         cmocka_unit_test(no_filter_accepts_all_data_frames),
         cmocka_unit_test(bad_filters_are_refused),
+        cmocka_unit_test(backoff_doubles_up_to_one_second),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

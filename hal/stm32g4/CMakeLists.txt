@@ -1,0 +1,40 @@
+# The flashable node image for STM32G431 / G474 boards (Cortex-M4F, 170 MHz, FDCAN1):
+# leg_node_stm32g4.elf, .bin and .map, with a size report and a budget check after each link.
+set(LEG_G4_FLASH_KB 128 CACHE STRING "Flash size of the part in KiB (64, 128, 256, 512)")
+set(LEG_G4_HSE_HZ 24000000 CACHE STRING "HSE crystal in Hz (multiple of 4 MHz; 0 = HSI16)")
+set(LEG_NODE_ID 1 CACHE STRING "CAN node id of the image (1..127)")
+set(LEG_LEG_INDEX 0 CACHE STRING "This leg's place in the gait's leg order")
+set(LEG_LEG_COUNT 4 CACHE STRING "Legs of the robot")
+set(LEG_G4_FLASH_BUDGET 65536 CACHE STRING "Flash the node image may use (bytes)")
+set(LEG_G4_RAM_BUDGET 16384 CACHE STRING "RAM the node image may use, stack included (bytes)")
+
+configure_file(stm32g4.ld.in ${CMAKE_CURRENT_BINARY_DIR}/stm32g4.ld @ONLY)
+set(LEG_G4_LDSCRIPT ${CMAKE_CURRENT_BINARY_DIR}/stm32g4.ld)
+
+# Link the real node once firmware/ has it; until then the skeleton loop in main.c.
+if(EXISTS ${PROJECT_SOURCE_DIR}/firmware/node.c)
+  set(LEG_HAVE_NODE 1)
+else()
+  set(LEG_HAVE_NODE 0)
+endif()
+
+set(image leg_node_stm32g4)
+add_executable(${image} startup.c clock.c fdcan.c fdcan_config.c servo.c servo_map.c flash.c
+                        pstore.c board.c main.c)
+set_target_properties(${image} PROPERTIES SUFFIX .elf LINK_DEPENDS ${LEG_G4_LDSCRIPT})
+target_include_directories(${image} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(${image} PRIVATE
+  LEG_G4_FLASH_KB=${LEG_G4_FLASH_KB}u LEG_G4_HSE_HZ=${LEG_G4_HSE_HZ}u
+  LEG_NODE_ID=${LEG_NODE_ID}u LEG_LEG_INDEX=${LEG_LEG_INDEX}u LEG_LEG_COUNT=${LEG_LEG_COUNT}u
+  LEG_HAVE_NODE=${LEG_HAVE_NODE})
+target_link_libraries(${image} PRIVATE legfw leghal legproto m)
+target_link_options(${image} PRIVATE -T${LEG_G4_LDSCRIPT} -nostartfiles --specs=nano.specs
+                    -Wl,-Map=$<TARGET_FILE_DIR:${image}>/${image}.map -Wl,--no-warn-rwx-segments)
+leg_embedded_flags(${image})
+
+set(check ${CMAKE_CURRENT_SOURCE_DIR}/check-image)
+add_custom_command(TARGET ${image} POST_BUILD
+  COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${image}> $<TARGET_FILE_DIR:${image}>/${image}.bin
+  COMMAND ${check} $<TARGET_FILE:${image}> ${LEG_G4_FLASH_BUDGET} ${LEG_G4_RAM_BUDGET}
+  VERBATIM)
+

@@ -1,0 +1,122 @@
+/* The hal_ops_t of the STM32G4 board: FDCAN1, TIM3 servos, the flash parameter store, the
+ * IWDG and the SysTick clock behind the interface the node core calls. */
+#include "g4.h"
+
+static pstore_t g4_store;
+static bool g4_store_ok;
+
+int g4_store_init(void)
+{
+    int rc = pstore_load(&g4_store, g4_flash_params());
+    g4_store_ok = rc == HAL_OK;
+    return rc;
+}
+
+static int op_can_send(void *ctx, const proto_frame_t *frame)
+{
+    (void)ctx;
+    return g4_can_send(frame);
+}
+
+static int op_can_set_filters(void *ctx, const hal_can_filter_t *filters, size_t n)
+{
+    (void)ctx;
+    return g4_can_set_filters(filters, n);
+}
+
+static hal_can_state_t op_can_get_state(void *ctx, hal_can_counters_t *cnt)
+{
+    (void)ctx;
+    return g4_can_state(cnt);
+}
+
+static void op_can_set_state_callback(void *ctx, hal_can_state_cb_t cb, void *user)
+{
+    (void)ctx;
+    g4_can_set_state_callback(cb, user);
+}
+
+static int op_can_recover(void *ctx)
+{
+    (void)ctx;
+    return g4_can_recover();
+}
+
+static uint64_t op_time_us(void *ctx)
+{
+    (void)ctx;
+    return g4_time_us();
+}
+
+static int op_joint_enable(void *ctx, bool enable)
+{
+    (void)ctx;
+    return g4_servo_enable(enable);
+}
+
+static int op_joint_write(void *ctx, const float position[HAL_JOINTS])
+{
+    (void)ctx;
+    return g4_servo_write(position);
+}
+
+static size_t op_store_size(void *ctx)
+{
+    (void)ctx;
+    return g4_store_ok ? PSTORE_DATA_SIZE : 0u;
+}
+
+static int op_store_read(void *ctx, uint32_t offset, void *buf, size_t len)
+{
+    (void)ctx;
+    return g4_store_ok ? pstore_read(&g4_store, offset, buf, len) : HAL_EIO;
+}
+
+static int op_store_write(void *ctx, uint32_t offset, const void *buf, size_t len)
+{
+    (void)ctx;
+    return g4_store_ok ? pstore_write(&g4_store, offset, buf, len) : HAL_EIO;
+}
+
+static int op_store_erase(void *ctx)
+{
+    (void)ctx;
+    return g4_store_ok ? pstore_erase(&g4_store) : HAL_EIO;
+}
+
+static int op_watchdog_start(void *ctx, uint32_t timeout_ms)
+{
+    (void)ctx;
+    return g4_iwdg_start(timeout_ms);
+}
+
+static void op_watchdog_kick(void *ctx)
+{
+    (void)ctx;
+    g4_iwdg_kick();
+}
+
+static const hal_ops_t g4_ops = {
+    .can_send = op_can_send,
+    .can_set_filters = op_can_set_filters,
+    .can_get_state = op_can_get_state,
+    .can_set_state_callback = op_can_set_state_callback,
+    .can_recover = op_can_recover,
+    .time_us = op_time_us,
+    .joint_enable = op_joint_enable,
+    .joint_write = op_joint_write,
+    .joint_read = NULL, /* hobby servos report nothing back */
+    .store_size = op_store_size,
+    .store_read = op_store_read,
+    .store_write = op_store_write,
+    .store_erase = op_store_erase,
+    .watchdog_start = op_watchdog_start,
+    .watchdog_kick = op_watchdog_kick,
+};
+
+static const hal_t g4_board = {&g4_ops, NULL};
+
+const hal_t *g4_hal(void)
+{
+    return &g4_board;
+}

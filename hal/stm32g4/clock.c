@@ -1,0 +1,163 @@
+/* Clock tree, SysTick time base, independent watchdog and reset cause of the STM32G4 port. */
+#include "g4.h"
+#include "stm32g4_regs.h"
+
+#ifndef LEG_G4_HSE_HZ
+#define LEG_G4_HSE_HZ 24000000u /* NUCLEO-G431RB / NUCLEO-G474RE crystal */
+#endif
+
+/* PLL input must be 2.66..8 MHz (RM0440 "Reset and clock control", PLL); 4 MHz is used with
+ * N = 85 (VCO 340 MHz) and R = 2, giving 170 MHz. */
+#define PLL_IN_HZ 4000000u
+_Static_assert(LEG_G4_HSE_HZ == 0u ||
+                   (LEG_G4_HSE_HZ % PLL_IN_HZ == 0u && LEG_G4_HSE_HZ / PLL_IN_HZ <= 16u),
+               "the HSE must be a multiple of 4 MHz (up to 48 MHz)");
+
+/* Bounded busy-wait on a register condition: the clock hardware answers within
+ * microseconds; a missing crystal must not hang the board. */
+static bool wait_set(const volatile uint32_t *reg, uint32_t mask, uint32_t want)
+{
+    for (uint32_t i = 0; i < 2000000u; i++) {
+        if ((*reg & mask) == want) {
+            return true;
+        }
+    }
+    return false;
+}
+
+bool g4_clock_init(void)
+{
+    /* Boost mode (range 1, R1MODE = 0) and 4 wait states are needed above 150 MHz; set both
+     * before raising the clock (RM0440 "Power control", dynamic voltage scaling; "Embedded
+     * flash memory", read access latency). */
+    RCC_APB1ENR1 |= RCC_APB1ENR1_PWREN;
+    (void)RCC_APB1ENR1;
+    PWR_CR5 &= ~PWR_CR5_R1MODE;
+    FLASH_ACR = (FLASH_ACR & ~FLASH_ACR_LATENCY_MASK) | 4u | FLASH_ACR_PRFTEN | FLASH_ACR_ICEN |
+                FLASH_ACR_DCEN;
+    (void)wait_set(&FLASH_ACR, FLASH_ACR_LATENCY_MASK, 4u);
+
+    bool hse_ok = false;
+    uint32_t src = RCC_PLLCFGR_SRC_HSI;
+    uint32_t m = 16000000u / PLL_IN_HZ;
+    if (LEG_G4_HSE_HZ != 0u) {
+        RCC_CR |= RCC_CR_HSEON;
+        hse_ok = wait_set(&RCC_CR, RCC_CR_HSERDY, RCC_CR_HSERDY);
+        if (hse_ok) {
+            src = RCC_PLLCFGR_SRC_HSE;
+            m = LEG_G4_HSE_HZ / PLL_IN_HZ;
+        } else {
+            RCC_CR &= ~RCC_CR_HSEON;
+        }
+    }
+    RCC_CR |= RCC_CR_HSION;
+    (void)wait_set(&RCC_CR, RCC_CR_HSIRDY, RCC_CR_HSIRDY);
+
+    RCC_CR &= ~RCC_CR_PLLON;
+    (void)wait_set(&RCC_CR, RCC_CR_PLLRDY, 0u);
+    RCC_PLLCFGR = src | ((m - 1u) << RCC_PLLCFGR_M_SHIFT) | (85u << RCC_PLLCFGR_N_SHIFT) |
+                  RCC_PLLCFGR_REN; /* PLLR = 0: divide by 2 */
+    RCC_CR |= RCC_CR_PLLON;
+    (void)wait_set(&RCC_CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY);
+
+    /* Above 80 MHz the switch goes through AHB / 2 for at least 1 us (RM0440 "Reset and
+     * clock control", system clock switch), then to full speed. */
+    RCC_CFGR = (RCC_CFGR & ~(RCC_CFGR_HPRE_MASK | RCC_CFGR_PPRE_MASK | RCC_CFGR_SW_MASK)) |
+               RCC_CFGR_HPRE_DIV2 | RCC_CFGR_SW_PLL;
+    (void)wait_set(&RCC_CFGR, RCC_CFGR_SWS_MASK, RCC_CFGR_SWS_PLL);
+    for (volatile uint32_t i = 0; i < 200u; i++) {
+    }
+    RCC_CFGR &= ~RCC_CFGR_HPRE_MASK;
+    return LEG_G4_HSE_HZ == 0u || hse_ok;
+}
+
+/* ---- SysTick: 1 kHz, microseconds in between from its counter ---- */
+
+#define SYSTICK_RELOAD (G4_SYSCLK_HZ / 1000u - 1u)
+
+static volatile uint32_t g4_ms;
+static volatile bool g4_tick_flag;
+
+void SysTick_Handler(void);
+void SysTick_Handler(void)
+{
+    (void)SYST_CSR; /* clears COUNTFLAG, see g4_time_us */
+    g4_ms = g4_ms + 1u;
+    g4_tick_flag = true;
+}
+
+void g4_systick_init(void)
+{
+    SYST_RVR = SYSTICK_RELOAD;
+    SYST_CVR = 0u;
+    SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+}
+
+uint64_t g4_time_us(void)
+{
+    /* With interrupts masked, a wrap not yet counted by the handler shows as COUNTFLAG. */
+    uint32_t primask;
+    __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask)::"memory");
+    uint32_t ms = g4_ms;
+    uint32_t count = SYST_CVR;
+    if ((SYST_CSR & (1u << 16)) != 0u) {
+        ms++;
+        count = SYST_CVR;
+    }
+    __asm__ volatile("msr primask, %0" ::"r"(primask) : "memory");
+    uint32_t elapsed = SYSTICK_RELOAD - count;
+    return (uint64_t)ms * 1000u + elapsed / (G4_SYSCLK_HZ / 1000000u);
+}
+
+bool g4_tick_take(void)
+{
+    if (!g4_tick_flag) {
+        return false;
+    }
+    g4_tick_flag = false;
+    return true;
+}
+
+/* ---- independent watchdog (RM0440 "Independent watchdog (IWDG)") ---- */
+
+#define LSI_HZ 32000u
+
+int g4_iwdg_start(uint32_t timeout_ms)
+{
+    if (timeout_ms == 0u || timeout_ms > 32000u) {
+        return HAL_EINVAL;
+    }
+    /* Smallest prescaler (4 << pr) whose 12-bit reload covers the timeout. */
+    uint32_t pr = 0;
+    uint32_t reload = 0;
+    for (pr = 0; pr <= 6u; pr++) {
+        reload = (uint32_t)(((uint64_t)timeout_ms * LSI_HZ) / (1000u * (4u << pr)));
+        if (reload <= 0xFFFu) {
+            break;
+        }
+    }
+    if (pr > 6u || reload == 0u) {
+        return HAL_EINVAL;
+    }
+    IWDG_KR = IWDG_KEY_START; /* also starts the LSI */
+    IWDG_KR = IWDG_KEY_UNLOCK;
+    IWDG_PR = pr;
+    IWDG_RLR = reload - 1u;
+    if (!wait_set(&IWDG_SR, IWDG_SR_BUSY, 0u)) {
+        return HAL_EIO;
+    }
+    IWDG_KR = IWDG_KEY_RELOAD;
+    return HAL_OK;
+}
+
+void g4_iwdg_kick(void)
+{
+    IWDG_KR = IWDG_KEY_RELOAD;
+}
+
+bool g4_reset_was_watchdog(void)
+{
+    bool wd = (RCC_CSR & RCC_CSR_IWDGRSTF) != 0u;
+    RCC_CSR |= RCC_CSR_RMVF;
+    return wd;
+}

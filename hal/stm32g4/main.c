@@ -1,0 +1,98 @@
+/* The leg node on an STM32G4 board: clocks, drivers, then the control loop, one node tick
+ * per SysTick millisecond. The node id and leg position are fixed at build time
+ * (LEG_NODE_ID, LEG_LEG_INDEX, LEG_LEG_COUNT; see README.md). */
+#include "g4.h"
+
+#ifndef LEG_NODE_ID
+#define LEG_NODE_ID 1u
+#endif
+#ifndef LEG_LEG_INDEX
+#define LEG_LEG_INDEX 0u
+#endif
+#ifndef LEG_LEG_COUNT
+#define LEG_LEG_COUNT 4u
+#endif
+
+#if LEG_HAVE_NODE
+#include "node.h"
+
+static node_t g4_node;
+
+static bool rx_to_node(void *user, const proto_frame_t *frame, uint64_t t_us)
+{
+    return node_on_frame(user, frame, t_us);
+}
+
+static void state_to_node(void *user, hal_can_state_t state, hal_can_counters_t cnt)
+{
+    (void)cnt;
+    node_on_can_state(user, state);
+}
+#else
+/* Without the node core: a skeleton loop that keeps the drivers alive and drains frames. */
+static hal_rx_ring_t g4_ring;
+
+static bool rx_to_ring(void *user, const proto_frame_t *frame, uint64_t t_us)
+{
+    return hal_rx_ring_push(user, frame, t_us);
+}
+#endif
+
+int main(void)
+{
+    (void)g4_clock_init();
+    g4_systick_init();
+    bool watchdog_reset = g4_reset_was_watchdog();
+    (void)watchdog_reset;
+    g4_servo_init();
+    (void)g4_store_init();
+    (void)g4_can_init(1000000u, 875u);
+    const hal_t *hal = g4_hal();
+
+#if LEG_HAVE_NODE
+    node_config_t cfg;
+    node_config_default(&cfg, (uint8_t)LEG_NODE_ID, (uint8_t)LEG_LEG_INDEX, (uint8_t)LEG_LEG_COUNT);
+    if (node_init(&g4_node, hal, &cfg, g4_time_us()) != HAL_OK) {
+        for (;;) {
+            __asm__ volatile("wfi");
+        }
+    }
+    g4_can_set_state_callback(state_to_node, &g4_node);
+    g4_can_set_rx_sink(rx_to_node, &g4_node);
+    uint64_t next = g4_time_us();
+    for (;;) {
+        __asm__ volatile("wfi");
+        if (!g4_tick_take()) {
+            continue;
+        }
+        uint64_t now = g4_time_us();
+        g4_can_poll(now);
+        if (now >= next) {
+            node_tick(&g4_node, now);
+            next += node_tick_period_us(&g4_node);
+            if (next < now) {
+                next = now; /* an overrun: never try to catch up with a burst of ticks */
+            }
+        }
+    }
+#else
+    hal_rx_ring_init(&g4_ring);
+    g4_can_set_rx_sink(rx_to_ring, &g4_ring);
+    (void)hal->ops->watchdog_start(hal->ctx, 100u);
+    for (;;) {
+        __asm__ volatile("wfi");
+        if (!g4_tick_take()) {
+            continue;
+        }
+        uint64_t now = hal->ops->time_us(hal->ctx);
+        g4_can_poll(now);
+        if (hal->ops->can_get_state(hal->ctx, NULL) == HAL_CAN_BUS_OFF) {
+            (void)hal->ops->can_recover(hal->ctx);
+        }
+        hal_rx_entry_t e;
+        for (uint32_t i = 0; i < HAL_RX_RING_CAPACITY && hal_rx_ring_pop(&g4_ring, &e); i++) {
+        }
+        hal->ops->watchdog_kick(hal->ctx);
+    }
+#endif
+}

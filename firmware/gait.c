@@ -54,7 +54,9 @@ static const gait_row_t gait_rows[GAIT_ID_COUNT] = {
 
 static bool gait_id_valid(gait_id_t id)
 {
-    return (int)id >= 0 && (int)id < (int)GAIT_ID_COUNT;
+    /* One unsigned compare also rejects negative values; it stays warning-free where enums
+     * are short and unsigned (arm-none-eabi). */
+    return (unsigned)id < (unsigned)GAIT_ID_COUNT;
 }
 
 const char *gait_name(gait_id_t id)

@@ -3,6 +3,8 @@
 add_library(leg_target_runtime OBJECT startup.c cmocka_lite.c)
 target_include_directories(leg_target_runtime SYSTEM PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(leg_target_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Lets a test that also builds for the host pick the target's instruction counter.
+target_compile_definitions(leg_target_runtime PUBLIC LEG_TARGET=1)
 # libm last on the line: the core library needs sqrtf, atan2f, ... from newlib.
 target_link_libraries(leg_target_runtime INTERFACE m)
 leg_embedded_flags(leg_target_runtime)
@@ -13,3 +15,9 @@ set_property(TARGET leg_target_runtime APPEND PROPERTY INTERFACE_LINK_DEPENDS ${
 
 set(LEG_TARGET_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run-qemu
     CACHE STRING "Command that runs one target test image (qemu mps2-an386, semihosting)")
+
+# The in-memory CAN bus of hal/sim, built for the target from its own sources, so that the
+# node tests and multi-leg simulations run on the Cortex-M4F unchanged.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../sim/CMakeLists.txt AND NOT TARGET leghal_sim)
+  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../sim ${CMAKE_CURRENT_BINARY_DIR}/sim)
+endif()

@@ -14,6 +14,7 @@ extern uint32_t __data_end__[];
 extern uint32_t __bss_start__[];
 extern uint32_t __bss_end__[];
 extern uint32_t __stack_top__[];
+extern uint32_t __stack_limit__[];
 
 extern int main(void);
 extern void initialise_monitor_handles(void);
@@ -91,6 +92,30 @@ uint64_t leg_target_ticks(void)
     }
     __asm__ volatile("cpsie i" ::: "memory");
     return (uint64_t)wraps * (SYST_RELOAD + 1u) + (SYST_RELOAD - count);
+}
+
+#define LEG_STACK_PATTERN 0x5AC3A55Au
+
+void leg_target_stack_paint(void)
+{
+    uint32_t sp;
+    __asm__ volatile("mov %0, sp" : "=r"(sp));
+    /* Leave 64 bytes below the current frame alone: this function's own frame lives there. */
+    uint32_t words = ((sp - 64u) - (uint32_t)(uintptr_t)__stack_limit__) / 4u;
+    for (uint32_t i = 0; i < words; i++) {
+        __stack_limit__[i] = LEG_STACK_PATTERN;
+    }
+}
+
+uint32_t leg_target_stack_used(void)
+{
+    uint32_t size = (uint32_t)((uintptr_t)__stack_top__ - (uintptr_t)__stack_limit__);
+    uint32_t words = size / 4u;
+    uint32_t i = 0;
+    while (i < words && __stack_limit__[i] == LEG_STACK_PATTERN) {
+        i++;
+    }
+    return size - 4u * i;
 }
 
 /* Number of 32-bit words between two linker symbols. */

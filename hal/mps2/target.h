@@ -13,4 +13,10 @@
  * wrap interrupt). Never fails; monotonic. */
 uint64_t leg_target_ticks(void);
 
+/* Stack measurement: leg_target_stack_paint() fills the unused stack below the caller with a
+ * pattern; leg_target_stack_used() then returns the deepest use since, in bytes (from the
+ * top of the stack). Never fails; the figure is a lower bound if code ran in an interrupt. */
+void leg_target_stack_paint(void);
+uint32_t leg_target_stack_used(void);
+
 #endif

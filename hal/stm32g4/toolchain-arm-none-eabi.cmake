@@ -9,7 +9,10 @@ set(CMAKE_SIZE arm-none-eabi-size CACHE FILEPATH "size for the budget report")
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
 set(LEG_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16")
-set(CMAKE_C_FLAGS_INIT "${LEG_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-common")
+# -fno-math-errno: nothing on the boards reads errno, and without it every sqrtf is a library
+# call with an errno check instead of one vsqrt.f32 (about 4 % of a node tick, measured).
+set(CMAKE_C_FLAGS_INIT
+    "${LEG_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-common -fno-math-errno")
 set(CMAKE_ASM_FLAGS_INIT "${LEG_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${LEG_CPU_FLAGS} -Wl,--gc-sections")
 

@@ -1,0 +1,32 @@
+# Protocol table, pack/unpack, candump logs, derived artefacts, interop with the real tools.
+leg_add_test(test_proto_table TARGET LABELS unit SOURCES test_proto_table.c LIBS legproto)
+
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+
+# Derived artefacts stay identical to what the table generates.
+add_test(NAME test_proto_dbc
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${LEG_DBC} ${PROJECT_SOURCE_DIR}/proto/legnode.dbc)
+add_test(NAME test_proto_readme COMMAND protogen readme ${PROJECT_SOURCE_DIR}/proto/README.md)
+set_tests_properties(test_proto_dbc test_proto_readme PROPERTIES LABELS unit)
+
+# Interop with the real tools: python-can 4.1 (Debian python3-can) and can-utils log2asc.
+add_executable(logtool logtool.c)
+target_link_libraries(logtool PRIVATE legproto_host)
+add_test(NAME test_proto_interop
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop.py $<TARGET_FILE:logtool>
+                 ${CMAKE_CURRENT_BINARY_DIR}/interop)
+set_tests_properties(test_proto_interop PROPERTIES LABELS unit TIMEOUT 300)
+
+# The malformed corpus (label corpus: the asan preset runs it under ASan/UBSan).
+leg_add_test(test_proto_corpus LABELS unit corpus SOURCES test_proto_corpus.c LIBS legproto_host
+             ARGS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed.log
+                  ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed.expected)
+leg_add_test(test_proto_log LABELS unit property SOURCES test_proto_log.c LIBS legproto_host)
+
+# The decoder tool: output, bad-line report and exit codes.
+add_test(NAME test_candecode
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/candecode_test.sh $<TARGET_FILE:candecode>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/candecode)
+set_tests_properties(test_candecode PROPERTIES LABELS unit)

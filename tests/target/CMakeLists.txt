@@ -2,3 +2,18 @@
 # same sources). On the target the bench figures are instruction counts (hal/mps2/README.md).
 leg_add_test(bench_node TARGET LABELS bench SOURCES bench_node.c LIBS legfw legproto
              TIMEOUT 600)
+
+# The multi-leg simulation: four nodes and a gait master on the hal/sim bus, the node fault
+# matrix of tests/node, built for the target from those very sources (unless tests/node
+# already registers it as a TARGET test itself).
+if(CMAKE_CROSSCOMPILING AND TARGET leghal_sim AND NOT TARGET test_node_matrix
+   AND EXISTS ${PROJECT_SOURCE_DIR}/tests/node/test_node_matrix.c)
+  set(node_tests ${PROJECT_SOURCE_DIR}/tests/node)
+  leg_add_test(target_node_matrix TARGET LABELS property
+               SOURCES ${node_tests}/test_node_matrix.c ${node_tests}/node_harness.c
+               LIBS legfw leghal_sim TIMEOUT 1200)
+  target_include_directories(target_node_matrix PRIVATE ${node_tests})
+  # Its report lines print uint32_t with %u: the same width here, but uint32_t is unsigned
+  # long on arm-none-eabi, which -Wformat rejects. Until those lines use PRIu32 or casts:
+  target_compile_options(target_node_matrix PRIVATE -Wno-format)
+endif()

@@ -110,6 +110,7 @@ typedef struct window {
     uint32_t ticks;
     uint32_t transition_ticks;
     uint64_t transition_worst;
+    uint64_t worst_quiet; /* worst tick that received no frame */
 } window_t;
 
 static void feed(node_t *n, const proto_frame_t *f, uint64_t t_us)
@@ -139,9 +140,12 @@ static void node_tick_cost(void **state)
     window_t change = {0};
     uint16_t seq = 0;
     bool walked = false;
+    uint32_t transition_started_ms = 0;
+    uint32_t transitions_before = 0;
     for (uint32_t ms = 0; ms < end_ms; ms++) {
         uint64_t t_us = (uint64_t)ms * 1000u;
         proto_frame_t f;
+        bool fed = ms % 10u == 0u || ms % 100u == 5u;
         if (ms % 10u == 0u) { /* GAIT_CLOCK at 100 Hz */
             proto_gait_clock_t gc;
             float phase = rate * (float)ms / 1000.0f;
@@ -176,7 +180,16 @@ static void node_tick_cost(void **state)
         } else if (ms >= switch_ms) {
             w = &change;
         }
+        if (ms + 1u == switch_ms) {
+            transitions_before = st.transitions;
+        }
+        if (ms >= switch_ms && transition_started_ms == 0u && st.transitions > transitions_before) {
+            transition_started_ms = ms - switch_ms + 1u; /* 1: in the switch's own tick */
+        }
         if (w != NULL) {
+            if (!fed) {
+                w->worst_quiet = dt > w->worst_quiet ? dt : w->worst_quiet;
+            }
             w->sum += dt;
             w->ticks++;
             w->worst = dt > w->worst ? dt : w->worst;
@@ -188,14 +201,17 @@ static void node_tick_cost(void **state)
     }
     node_status_t st;
     node_get_status(n, &st);
-    print_message("bench_node: node_tick, walking        mean %6lu  worst %6lu %s (%lu ticks)\n",
+    print_message("bench_node: node_tick, walking        mean %6lu  worst %6lu %s (%lu ticks; "
+                  "worst without a received frame %lu)\n",
                   (unsigned long)(steady.sum / steady.ticks), (unsigned long)steady.worst,
-                  BENCH_UNIT, (unsigned long)steady.ticks);
-    print_message("bench_node: node_tick, walk -> trot   mean %6lu  worst %6lu %s (%lu ticks, "
-                  "%lu flagged in transition, worst of those %lu)\n",
+                  BENCH_UNIT, (unsigned long)steady.ticks, (unsigned long)steady.worst_quiet);
+    print_message("bench_node: node_tick, walk -> trot   mean %6lu  worst %6lu %s (%lu ticks "
+                  "after the switch; transition started in tick %lu of them; %lu flagged in "
+                  "transition, worst of those %lu; worst without a received frame %lu)\n",
                   (unsigned long)(change.sum / change.ticks), (unsigned long)change.worst,
-                  BENCH_UNIT, (unsigned long)change.ticks, (unsigned long)change.transition_ticks,
-                  (unsigned long)change.transition_worst);
+                  BENCH_UNIT, (unsigned long)change.ticks, (unsigned long)transition_started_ms,
+                  (unsigned long)change.transition_ticks, (unsigned long)change.transition_worst,
+                  (unsigned long)change.worst_quiet);
 #ifdef LEG_TARGET
     print_message("bench_node: goal <= 3000 instructions per tick: walking mean %lu%%, "
                   "worst tick of the transition %lu%% of the goal\n",
@@ -211,7 +227,7 @@ static void node_tick_cost(void **state)
     assert_true(walked);
     assert_int_equal(st.state, NODE_WALKING);
     assert_int_equal(st.gait, PROTO_GAIT_TROT);
-    assert_true(st.transitions >= 1u);
+    assert_true(st.transitions > transitions_before);
 }
 
 int main(void)

@@ -22,6 +22,8 @@ extern void initialise_monitor_handles(void);
 void Reset_Handler(void);
 void leg_fault_handler(void);
 void SysTick_Handler(void);
+void leg_timer0_handler(void);
+void leg_profile_sample(const uint32_t *frame);
 void _init(void);
 void _fini(void);
 
@@ -118,6 +120,66 @@ uint32_t leg_target_stack_used(void)
     return size - 4u * i;
 }
 
+/* CMSDK APB timer 0 of mps2-an386 (ARM CoreLink SDK, APB timer; interrupt 8), 25 MHz. */
+#define TIMER0_CTRL     LEG_REG(0x40000000u)
+#define TIMER0_RELOAD   LEG_REG(0x40000008u)
+#define TIMER0_VALUE    LEG_REG(0x40000004u)
+#define TIMER0_INTCLEAR LEG_REG(0x4000000Cu)
+#define TIMER0_IRQ      8u
+#define NVIC_ISER0      LEG_REG(0xE000E100u)
+#define NVIC_ICER0      LEG_REG(0xE000E180u)
+
+static uint32_t leg_prof_pc[LEG_TARGET_PROFILE_MAX];
+static volatile uint32_t leg_prof_n;
+static volatile uint32_t leg_prof_missed;
+
+void leg_profile_sample(const uint32_t *frame)
+{
+    TIMER0_INTCLEAR = 1u;
+    uint32_t n = leg_prof_n;
+    if (n < LEG_TARGET_PROFILE_MAX) {
+        leg_prof_pc[n] = frame[6]; /* stacked return address = the interrupted instruction */
+        leg_prof_n = n + 1u;
+    } else {
+        leg_prof_missed = leg_prof_missed + 1u;
+    }
+}
+
+/* Passes the exception frame (on the main stack: the tests never use the process stack). */
+__attribute__((naked)) void leg_timer0_handler(void)
+{
+    __asm__ volatile("mrs r0, msp\n\tb leg_profile_sample\n");
+}
+
+void leg_target_profile_start(uint32_t period_insns)
+{
+    uint32_t counts = period_insns / LEG_TARGET_INSNS_PER_TICK;
+    leg_prof_n = 0u;
+    leg_prof_missed = 0u;
+    TIMER0_CTRL = 0u;
+    TIMER0_RELOAD = counts > 1u ? counts - 1u : 1u;
+    TIMER0_VALUE = TIMER0_RELOAD;
+    TIMER0_INTCLEAR = 1u;
+    NVIC_ISER0 = 1u << TIMER0_IRQ;
+    TIMER0_CTRL = 0x9u; /* enable, interrupt enable */
+}
+
+void leg_target_profile_stop(void)
+{
+    TIMER0_CTRL = 0u;
+    NVIC_ICER0 = 1u << TIMER0_IRQ;
+}
+
+void leg_target_profile_dump(void)
+{
+    uint32_t n = leg_prof_n;
+    (void)printf("profile: %lu samples, %lu not kept\n", (unsigned long)n,
+                 (unsigned long)leg_prof_missed);
+    for (uint32_t i = 0; i < n; i++) {
+        (void)printf("profile-pc 0x%08lx\n", (unsigned long)leg_prof_pc[i]);
+    }
+}
+
 /* Number of 32-bit words between two linker symbols. */
 static uint32_t leg_words(const uint32_t *from, const uint32_t *to)
 {
@@ -172,7 +234,7 @@ __attribute__((section(".isr_vector"), used)) static const leg_vector_t leg_vect
     [21] = leg_fault_handler,
     [22] = leg_fault_handler,
     [23] = leg_fault_handler,
-    [24] = leg_fault_handler,
+    [24] = leg_timer0_handler, /* TIMER0: the profiler */
     [25] = leg_fault_handler,
     [26] = leg_fault_handler,
     [27] = leg_fault_handler,

@@ -19,4 +19,14 @@ uint64_t leg_target_ticks(void);
 void leg_target_stack_paint(void);
 uint32_t leg_target_stack_used(void);
 
+/* Statistical profiler: the CMSDK TIMER0 of mps2-an386 interrupts every period_insns
+ * instructions (under -icount) and records the interrupted program counter, up to
+ * LEG_TARGET_PROFILE_MAX samples. leg_target_profile_dump() prints them as "profile-pc 0x..."
+ * lines for hal/mps2/profile-report, which names the functions. Never fails; samples past the
+ * buffer are counted, not kept. */
+#define LEG_TARGET_PROFILE_MAX 8192u
+void leg_target_profile_start(uint32_t period_insns);
+void leg_target_profile_stop(void);
+void leg_target_profile_dump(void);
+
 #endif

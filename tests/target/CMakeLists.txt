@@ -17,3 +17,15 @@ if(CMAKE_CROSSCOMPILING AND TARGET leghal_sim AND NOT TARGET test_node_matrix
   # long on arm-none-eabi, which -Wformat rejects. Until those lines use PRIu32 or casts:
   target_compile_options(target_node_matrix PRIVATE -Wno-format)
 endif()
+
+# Where a node tick's instructions go: bench_node's node part with the sampling profiler on,
+# reported per function by hal/mps2/profile-report (label bench: prints, never fails on it).
+if(CMAKE_CROSSCOMPILING AND TARGET leg_target_runtime)
+  add_executable(bench_node_profile bench_node.c)
+  target_link_libraries(bench_node_profile PRIVATE legfw legproto leg_target_runtime)
+  target_compile_definitions(bench_node_profile PRIVATE LEG_TEST_SCALE=${LEG_TEST_SCALE}
+                                                        LEG_BENCH_PROFILE=1)
+  add_test(NAME bench_node_profile
+           COMMAND ${PROJECT_SOURCE_DIR}/hal/mps2/profile-report $<TARGET_FILE:bench_node_profile>)
+  set_tests_properties(bench_node_profile PROPERTIES LABELS "target;bench" TIMEOUT 600)
+endif()

@@ -130,6 +130,9 @@ static void node_tick_cost(void **state)
 #ifdef LEG_TARGET
     leg_target_stack_paint();
 #endif
+#ifdef LEG_BENCH_PROFILE
+    leg_target_profile_start(3989u); /* prime: no lock-step with the tick; ~8000 samples */
+#endif
 
     const uint32_t warmup_ms = 3000u;
     const uint32_t steady_ms = 2000u;
@@ -199,6 +202,10 @@ static void node_tick_cost(void **state)
             }
         }
     }
+#ifdef LEG_BENCH_PROFILE
+    leg_target_profile_stop();
+    leg_target_profile_dump();
+#endif
     node_status_t st;
     node_get_status(n, &st);
     print_message("bench_node: node_tick, walking        mean %6lu  worst %6lu %s (%lu ticks; "

@@ -109,13 +109,20 @@ uint64_t g4_time_us(void)
     return (uint64_t)ms * 1000u + elapsed / (G4_SYSCLK_HZ / 1000000u);
 }
 
-bool g4_tick_take(void)
+void g4_wait_tick(void)
 {
-    if (!g4_tick_flag) {
-        return false;
+    for (;;) {
+        __asm__ volatile("cpsid i" ::: "memory");
+        bool ticked = g4_tick_flag;
+        g4_tick_flag = false;
+        if (!ticked) {
+            __asm__ volatile("wfi"); /* a pending interrupt ends it even while masked */
+        }
+        __asm__ volatile("cpsie i" ::: "memory");
+        if (ticked) {
+            return;
+        }
     }
-    g4_tick_flag = false;
-    return true;
 }
 
 /* ---- independent watchdog (RM0440 "Independent watchdog (IWDG)") ---- */
@@ -139,7 +146,8 @@ int g4_iwdg_start(uint32_t timeout_ms)
     if (pr > 6u || reload == 0u) {
         return HAL_EINVAL;
     }
-    IWDG_KR = IWDG_KEY_START; /* also starts the LSI */
+    DBGMCU_APB1FZR1 |= DBGMCU_APB1FZR1_IWDG_STOP; /* a debugger halt does not reset the board */
+    IWDG_KR = IWDG_KEY_START;                     /* also starts the LSI */
     IWDG_KR = IWDG_KEY_UNLOCK;
     IWDG_PR = pr;
     IWDG_RLR = reload - 1u;

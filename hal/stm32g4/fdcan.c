@@ -90,14 +90,17 @@ static void load_filters(const fdcan_filter_image_t *img)
     FDCAN_RXGFC = img->rxgfc;
 }
 
-fdcan_timing_status_t g4_can_init(uint32_t bitrate, uint16_t sample_permille)
+int g4_can_init(uint32_t bitrate, uint16_t sample_permille, fdcan_timing_status_t *why)
 {
     memset(&can, 0, sizeof can);
     can.state = HAL_CAN_STOPPED;
     fdcan_timing_t t;
     fdcan_timing_status_t ts = fdcan_timing_compute(G4_SYSCLK_HZ, bitrate, sample_permille, &t);
+    if (why != NULL) {
+        *why = ts;
+    }
     if (ts != FDCAN_TIMING_OK) {
-        return ts;
+        return HAL_EINVAL;
     }
     /* Kernel clock = PCLK1 (170 MHz); PA11 = FDCAN1_RX, PA12 = FDCAN1_TX, alternate
      * function 9 (STM32G431/G474 datasheets, alternate function table). */
@@ -112,7 +115,7 @@ fdcan_timing_status_t g4_can_init(uint32_t bitrate, uint16_t sample_permille)
                                   (GPIO_MODE_AF << 22) | (GPIO_MODE_AF << 24);
 
     if (!enter_config()) {
-        return FDCAN_TIMING_BAD_ARGUMENT; /* not clocked: cannot happen once enabled */
+        return HAL_EIO;
     }
     FDCAN_CKDIV = 0u; /* kernel clock undivided */
     FDCAN_CCCR &= ~(FDCAN_CCCR_FDOE | FDCAN_CCCR_BRSE | FDCAN_CCCR_DAR); /* classic, retries */
@@ -133,7 +136,7 @@ fdcan_timing_status_t g4_can_init(uint32_t bitrate, uint16_t sample_permille)
     NVIC_ISER(0) = (1u << G4_IRQ_FDCAN1_IT0) | (1u << G4_IRQ_FDCAN1_IT1);
     leave_config();
     can.state = HAL_CAN_ERROR_ACTIVE;
-    return FDCAN_TIMING_OK;
+    return HAL_OK;
 }
 
 void g4_can_set_rx_sink(g4_can_rx_sink_t sink, void *user)

@@ -25,8 +25,10 @@ bool g4_clock_init(void);
 void g4_systick_init(void);
 /* Microseconds since g4_systick_init (any context; monotonic). */
 uint64_t g4_time_us(void);
-/* True once per elapsed millisecond (clears the flag). */
-bool g4_tick_take(void);
+/* Sleeps (WFI) until the next SysTick millisecond unless one is already pending; returns
+ * with the flag cleared. Interrupts are masked around the check, so a tick arriving between
+ * the check and the WFI still wakes it. */
+void g4_wait_tick(void);
 
 /* Where received frames go (called from the FDCAN interrupt). */
 typedef bool (*g4_can_rx_sink_t)(void *user, const proto_frame_t *frame, uint64_t t_us);
@@ -43,9 +45,10 @@ typedef struct g4_can_stats {
 } g4_can_stats_t;
 
 /* Starts FDCAN1 (PA11 RX, PA12 TX) in classic CAN at bitrate with the given sample point,
- * accepting every data frame until filters are set. Returns the timing status (the
- * controller stays stopped unless FDCAN_TIMING_OK). */
-fdcan_timing_status_t g4_can_init(uint32_t bitrate, uint16_t sample_permille);
+ * accepting every data frame until filters are set. HAL_OK; HAL_EINVAL when no bit timing
+ * fits (*why says which rule failed, when why is not NULL); HAL_EIO when the controller did
+ * not enter configuration mode. The controller stays stopped on failure. */
+int g4_can_init(uint32_t bitrate, uint16_t sample_permille, fdcan_timing_status_t *why);
 /* Installs the receive sink (NULL: frames are counted and dropped). */
 void g4_can_set_rx_sink(g4_can_rx_sink_t sink, void *user);
 /* hal_ops_t.can_send semantics (main loop only). */

@@ -40,13 +40,18 @@ static bool rx_to_ring(void *user, const proto_frame_t *frame, uint64_t t_us)
 
 int main(void)
 {
+    /* The clock first (a missing crystal costs up to ~0.5 s of HSE time-out), then the
+     * watchdog: from here on a hang or a fault (whose handler just stops) ends in a reset
+     * with the outputs off. The node re-arms it with its own timeout. */
     (void)g4_clock_init();
+    (void)g4_iwdg_start(100u);
     g4_systick_init();
     bool watchdog_reset = g4_reset_was_watchdog();
-    (void)watchdog_reset;
+    (void)watchdog_reset; /* not reportable yet: the node API has no entry for a reset cause */
     g4_servo_init();
-    (void)g4_store_init();
-    (void)g4_can_init(1000000u, 875u);
+    (void)g4_store_init(); /* on failure store_size is 0: the node runs on defaults */
+    (void)g4_can_init(1000000u, 875u, NULL); /* on failure can_send says HAL_ENETDOWN */
+    g4_iwdg_kick();
     const hal_t *hal = g4_hal();
 
 #if LEG_HAVE_NODE
@@ -61,10 +66,7 @@ int main(void)
     g4_can_set_rx_sink(rx_to_node, &g4_node);
     uint64_t next = g4_time_us();
     for (;;) {
-        __asm__ volatile("wfi");
-        if (!g4_tick_take()) {
-            continue;
-        }
+        g4_wait_tick();
         uint64_t now = g4_time_us();
         g4_can_poll(now);
         if (now >= next) {
@@ -80,10 +82,7 @@ int main(void)
     g4_can_set_rx_sink(rx_to_ring, &g4_ring);
     (void)hal->ops->watchdog_start(hal->ctx, 100u);
     for (;;) {
-        __asm__ volatile("wfi");
-        if (!g4_tick_take()) {
-            continue;
-        }
+        g4_wait_tick();
         uint64_t now = hal->ops->time_us(hal->ctx);
         g4_can_poll(now);
         if (hal->ops->can_get_state(hal->ctx, NULL) == HAL_CAN_BUS_OFF) {

@@ -142,6 +142,10 @@
 #define IWDG_KEY_UNLOCK 0x5555u
 #define IWDG_SR_BUSY    0x7u /* PVU RVU WVU */
 
+/* ---- DBGMCU (RM0440 "Debug support (DBG)", DBGMCU registers) ---- */
+#define DBGMCU_APB1FZR1           G4_REG(0xE0042008u)
+#define DBGMCU_APB1FZR1_IWDG_STOP (1u << 12)
+
 /* ---- FDCAN1 (RM0440 section 44 "FD controller area network (FDCAN)", 44.4 registers) ---- */
 #define FDCAN1_BASE_ADDR  0x40006400u
 #define FDCAN_CCCR        G4_REG(FDCAN1_BASE_ADDR + 0x18u)

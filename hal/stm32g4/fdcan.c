@@ -149,9 +149,8 @@ void g4_can_set_rx_sink(g4_can_rx_sink_t sink, void *user)
 
 int g4_can_send(const proto_frame_t *frame)
 {
-    if (frame == NULL || frame->len > PROTO_FRAME_MAX_LEN ||
-        ((frame->flags & PROTO_FRAME_EXT) == 0u && frame->id > 0x7FFu) || frame->id > 0x1FFFFFFFu ||
-        (frame->flags & PROTO_FRAME_ERR) != 0u) {
+    uint32_t w[FDCAN_ELEMENT_WORDS];
+    if (frame == NULL || fdcan_tx_element(frame, w) != HAL_OK) {
         return HAL_EINVAL;
     }
     if (can.state == HAL_CAN_BUS_OFF || can.state == HAL_CAN_STOPPED) {
@@ -164,17 +163,9 @@ int g4_can_send(const proto_frame_t *frame)
     }
     uint32_t pi = FDCAN_TXFQS_PI(fqs);
     uint32_t base = FDCAN_SRAM_TXB + pi * FDCAN_SRAM_ELEM;
-    uint32_t w0 = (frame->flags & PROTO_FRAME_EXT) != 0u ? (FDCAN_E0_XTD | frame->id)
-                                                         : FDCAN_E0_STDID(frame->id);
-    if ((frame->flags & PROTO_FRAME_RTR) != 0u) {
-        w0 |= FDCAN_E0_RTR;
+    for (uint32_t i = 0; i < FDCAN_ELEMENT_WORDS; i++) {
+        FDCAN_SRAM_WORD(base + 4u * i) = w[i];
     }
-    uint32_t d[2] = {0u, 0u};
-    memcpy(d, frame->data, frame->len); /* little-endian: byte 0 in bits 7:0 */
-    FDCAN_SRAM_WORD(base) = w0;
-    FDCAN_SRAM_WORD(base + 4u) = (uint32_t)frame->len << 16; /* DLC; classic, no event */
-    FDCAN_SRAM_WORD(base + 8u) = d[0];
-    FDCAN_SRAM_WORD(base + 12u) = d[1];
     FDCAN_TXBAR = 1u << pi;
     can.stats.tx_frames++;
     return HAL_OK;
@@ -264,26 +255,13 @@ void FDCAN1_IT0_IRQHandler(void)
         }
         uint32_t gi = FDCAN_RXF0S_GI(s);
         uint32_t base = FDCAN_SRAM_RF0 + gi * FDCAN_SRAM_ELEM;
-        uint32_t w0 = FDCAN_SRAM_WORD(base);
-        uint32_t w1 = FDCAN_SRAM_WORD(base + 4u);
+        uint32_t w[FDCAN_ELEMENT_WORDS];
+        for (uint32_t i = 0; i < FDCAN_ELEMENT_WORDS; i++) {
+            w[i] = FDCAN_SRAM_WORD(base + 4u * i);
+        }
         FDCAN_RXF0A = gi;
         proto_frame_t f;
-        memset(&f, 0, sizeof f);
-        if ((w0 & FDCAN_E0_XTD) != 0u) {
-            f.id = w0 & 0x1FFFFFFFu;
-            f.flags |= PROTO_FRAME_EXT;
-        } else {
-            f.id = (w0 >> 18) & 0x7FFu;
-        }
-        if ((w0 & FDCAN_E0_RTR) != 0u) {
-            f.flags |= PROTO_FRAME_RTR;
-        }
-        uint32_t dlc = FDCAN_E1_DLC(w1);
-        f.len = (uint8_t)(dlc > 8u ? 8u : dlc); /* classic: DLC 9..15 still means 8 bytes */
-        if ((f.flags & PROTO_FRAME_RTR) == 0u) {
-            uint32_t d[2] = {FDCAN_SRAM_WORD(base + 8u), FDCAN_SRAM_WORD(base + 12u)};
-            memcpy(f.data, d, f.len);
-        }
+        fdcan_rx_element(w, &f);
         can.stats.rx_frames++;
         if (can.sink == NULL || !can.sink(can.sink_user, &f, now)) {
             can.stats.rx_dropped++;

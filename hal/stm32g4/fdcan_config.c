@@ -160,3 +160,52 @@ uint32_t fdcan_backoff_ms(uint32_t bus_offs_in_a_row)
     }
     return ms < 1000u ? ms : 1000u;
 }
+
+/* Element header fields (RM0440 44.3.3). */
+#define E0_XTD       (1u << 30)
+#define E0_RTR       (1u << 29)
+#define E0_STD_SHIFT 18u
+#define E1_DLC_SHIFT 16u
+
+int fdcan_tx_element(const proto_frame_t *frame, uint32_t words[FDCAN_ELEMENT_WORDS])
+{
+    bool ext = (frame->flags & PROTO_FRAME_EXT) != 0u;
+    if (frame->len > PROTO_FRAME_MAX_LEN || (!ext && frame->id > 0x7FFu) ||
+        frame->id > 0x1FFFFFFFu || (frame->flags & PROTO_FRAME_ERR) != 0u) {
+        return HAL_EINVAL;
+    }
+    uint32_t w0 = ext ? (E0_XTD | frame->id) : (frame->id << E0_STD_SHIFT);
+    if ((frame->flags & PROTO_FRAME_RTR) != 0u) {
+        w0 |= E0_RTR;
+    }
+    uint32_t d[2] = {0u, 0u};
+    for (uint32_t i = 0; i < frame->len; i++) {
+        d[i / 4u] |= (uint32_t)frame->data[i] << (8u * (i % 4u)); /* byte 0 in bits 7:0 */
+    }
+    words[0] = w0;
+    words[1] = (uint32_t)frame->len << E1_DLC_SHIFT;
+    words[2] = d[0];
+    words[3] = d[1];
+    return HAL_OK;
+}
+
+void fdcan_rx_element(const uint32_t words[FDCAN_ELEMENT_WORDS], proto_frame_t *frame)
+{
+    memset(frame, 0, sizeof *frame);
+    uint32_t w0 = words[0];
+    if ((w0 & E0_XTD) != 0u) {
+        frame->id = w0 & 0x1FFFFFFFu;
+        frame->flags |= PROTO_FRAME_EXT;
+    } else {
+        frame->id = (w0 >> E0_STD_SHIFT) & 0x7FFu;
+    }
+    uint32_t dlc = (words[1] >> E1_DLC_SHIFT) & 0xFu;
+    frame->len = (uint8_t)(dlc > 8u ? 8u : dlc);
+    if ((w0 & E0_RTR) != 0u) {
+        frame->flags |= PROTO_FRAME_RTR;
+        return;
+    }
+    for (uint32_t i = 0; i < frame->len; i++) {
+        frame->data[i] = (uint8_t)(words[2u + i / 4u] >> (8u * (i % 4u)));
+    }
+}

@@ -57,6 +57,19 @@ typedef struct fdcan_filter_image {
  * n > 0, HAL_ENOSPC when more filters of one kind than slots; *img is then unchanged. */
 int fdcan_filters_build(const hal_can_filter_t *filters, size_t n, fdcan_filter_image_t *img);
 
+/* Words of a classic frame in a message-RAM element: header T0/R0, T1/R1, 8 data bytes. */
+#define FDCAN_ELEMENT_WORDS 4u
+
+/* Encodes frame as a TX buffer element (RM0440 44.3.3, "Tx buffer element"): classic CAN, no
+ * bit-rate switch, no TX event. HAL_EINVAL (words unchanged) for len > 8, an 11-bit id above
+ * 0x7FF, a 29-bit id above 0x1FFFFFFF or an error frame (which cannot be sent). */
+int fdcan_tx_element(const proto_frame_t *frame, uint32_t words[FDCAN_ELEMENT_WORDS]);
+
+/* Decodes an RX FIFO element (RM0440 44.3.3, "Rx FIFO element") into *frame: id, EXT, RTR,
+ * length (a DLC of 9..15 in classic CAN still means 8 bytes), data (none for a remote
+ * frame; bytes past len zero). Never fails. */
+void fdcan_rx_element(const uint32_t words[FDCAN_ELEMENT_WORDS], proto_frame_t *frame);
+
 /* Bus-off recovery backoff: how long to wait before rejoining the bus after the n-th bus-off
  * in a row (n >= 1): 10 ms doubled each time, capped at 1 s, so a node with a broken
  * transceiver cannot keep disturbing the bus. n = 0 gives 0. */

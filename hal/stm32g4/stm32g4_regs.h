@@ -199,11 +199,4 @@
 #define FDCAN_SRAM_TXB       0x278u /* 3 x 18 words: TX buffers */
 #define FDCAN_SRAM_ELEM      72u    /* bytes per RX/TX element (header + 64 data bytes) */
 #define FDCAN_SRAM_WORD(off) G4_REG(FDCAN1_SRAM_ADDR + (off))
-/* Element header fields (RM0440 44.3.3, "Rx FIFO element" and "Tx buffer element"). */
-#define FDCAN_E0_XTD       (1u << 30)
-#define FDCAN_E0_RTR       (1u << 29)
-#define FDCAN_E0_STDID(id) ((uint32_t)(id) << 18)
-#define FDCAN_E1_DLC(v)    (((v) >> 16) & 0xFu)
-#define FDCAN_E1_FDF       (1u << 21)
-
 #endif

@@ -155,6 +155,82 @@ static void backoff_doubles_up_to_one_second(void **state)
     assert_int_equal(fdcan_backoff_ms(0xFFFFFFFFu), 1000);
 }
 
+static void tx_elements_encode_classic_frames(void **state)
+{
+    (void)state;
+    uint32_t w[FDCAN_ELEMENT_WORDS] = {0};
+    proto_frame_t f = {0x105u, 5, 0, {0x11, 0x22, 0x33, 0x44, 0x55, 0, 0, 0}};
+    assert_int_equal(fdcan_tx_element(&f, w), HAL_OK);
+    assert_int_equal(w[0], 0x105u << 18); /* 11-bit id in ID[28:18] */
+    assert_int_equal(w[1], 5u << 16);     /* DLC 5, classic, no bit-rate switch, no event */
+    assert_int_equal(w[2], 0x44332211u);  /* little-endian bytes */
+    assert_int_equal(w[3], 0x00000055u);
+    proto_frame_t x = {0x1ABCDEFu, 0, PROTO_FRAME_EXT | PROTO_FRAME_RTR, {0}};
+    assert_int_equal(fdcan_tx_element(&x, w), HAL_OK);
+    assert_int_equal(w[0], (1u << 30) | (1u << 29) | 0x1ABCDEFu);
+    assert_int_equal(w[1], 0u);
+}
+
+static void tx_elements_refuse_what_cannot_be_sent(void **state)
+{
+    (void)state;
+    uint32_t w[FDCAN_ELEMENT_WORDS] = {1, 2, 3, 4};
+    const uint32_t before[FDCAN_ELEMENT_WORDS] = {1, 2, 3, 4};
+    proto_frame_t f = {0x800u, 0, 0, {0}};
+    assert_int_equal(fdcan_tx_element(&f, w), HAL_EINVAL);
+    f.id = 0x20000000u;
+    f.flags = PROTO_FRAME_EXT;
+    assert_int_equal(fdcan_tx_element(&f, w), HAL_EINVAL);
+    f.id = 1;
+    f.len = 9;
+    assert_int_equal(fdcan_tx_element(&f, w), HAL_EINVAL);
+    f.len = 0;
+    f.flags = PROTO_FRAME_ERR;
+    assert_int_equal(fdcan_tx_element(&f, w), HAL_EINVAL);
+    assert_memory_equal(w, before, sizeof w);
+}
+
+static void rx_elements_decode_round_trip(void **state)
+{
+    (void)state;
+    for (uint32_t len = 0; len <= 8u; len++) {
+        proto_frame_t f = {0x7FFu - len, (uint8_t)len, 0, {0}};
+        for (uint32_t i = 0; i < len; i++) {
+            f.data[i] = (uint8_t)(0xA0u + i);
+        }
+        uint32_t w[FDCAN_ELEMENT_WORDS];
+        assert_int_equal(fdcan_tx_element(&f, w), HAL_OK);
+        w[1] |= 0x7Fu << 24; /* RX elements carry a filter index and time stamp there */
+        w[1] |= 0xBEEFu;
+        if (len < 8u) {
+            w[3] |= 0xFF000000u; /* stale bytes past the length must not leak out */
+        }
+        proto_frame_t g;
+        fdcan_rx_element(w, &g);
+        assert_memory_equal(&g, &f, sizeof f);
+    }
+}
+
+static void rx_elements_decode_flags_and_long_dlc(void **state)
+{
+    (void)state;
+    const uint32_t ext[FDCAN_ELEMENT_WORDS] = {(1u << 30) | 0x1234567u, 12u << 16, 0x04030201u,
+                                               0x08070605u};
+    proto_frame_t g;
+    fdcan_rx_element(ext, &g);
+    assert_int_equal(g.id, 0x1234567u);
+    assert_int_equal(g.flags, PROTO_FRAME_EXT);
+    assert_int_equal(g.len, 8); /* DLC 12 in classic CAN: 8 bytes */
+    assert_int_equal(g.data[7], 8);
+    const uint32_t rtr[FDCAN_ELEMENT_WORDS] = {(1u << 29) | (0x123u << 18), 4u << 16, 0xFFFFFFFFu,
+                                               0xFFFFFFFFu};
+    fdcan_rx_element(rtr, &g);
+    assert_int_equal(g.id, 0x123u);
+    assert_int_equal(g.flags, PROTO_FRAME_RTR);
+    assert_int_equal(g.len, 4);
+    assert_int_equal(g.data[0], 0); /* a remote frame carries no data */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -166,6 +242,10 @@ int main(void)
         cmocka_unit_test(no_filter_accepts_all_data_frames),
         cmocka_unit_test(bad_filters_are_refused),
         cmocka_unit_test(backoff_doubles_up_to_one_second),
+        cmocka_unit_test(tx_elements_encode_classic_frames),
+        cmocka_unit_test(tx_elements_refuse_what_cannot_be_sent),
+        cmocka_unit_test(rx_elements_decode_round_trip),
+        cmocka_unit_test(rx_elements_decode_flags_and_long_dlc),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

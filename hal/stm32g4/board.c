@@ -4,10 +4,14 @@
 
 static pstore_t g4_store;
 static bool g4_store_ok;
+volatile bool g4_params_busy;
+volatile uint32_t g4_flash_ecc_errors;
 
 int g4_store_init(void)
 {
+    g4_params_busy = true;
     int rc = pstore_load(&g4_store, g4_flash_params());
+    g4_params_busy = false;
     g4_store_ok = rc == HAL_OK;
     return rc;
 }
@@ -75,13 +79,25 @@ static int op_store_read(void *ctx, uint32_t offset, void *buf, size_t len)
 static int op_store_write(void *ctx, uint32_t offset, const void *buf, size_t len)
 {
     (void)ctx;
-    return g4_store_ok ? pstore_write(&g4_store, offset, buf, len) : HAL_EIO;
+    if (!g4_store_ok) {
+        return HAL_EIO;
+    }
+    g4_params_busy = true; /* a commit reads the pages too (blank checks, verification) */
+    int rc = pstore_write(&g4_store, offset, buf, len);
+    g4_params_busy = false;
+    return rc;
 }
 
 static int op_store_erase(void *ctx)
 {
     (void)ctx;
-    return g4_store_ok ? pstore_erase(&g4_store) : HAL_EIO;
+    if (!g4_store_ok) {
+        return HAL_EIO;
+    }
+    g4_params_busy = true;
+    int rc = pstore_erase(&g4_store);
+    g4_params_busy = false;
+    return rc;
 }
 
 static int op_watchdog_start(void *ctx, uint32_t timeout_ms)

@@ -129,7 +129,7 @@ int g4_can_init(uint32_t bitrate, uint16_t sample_permille, fdcan_timing_status_
     /* RX FIFO 0 new/lost on line 0; error warning/passive/bus-off on line 1. */
     FDCAN_IR = 0xFFFFFFFFu;
     FDCAN_IE = FDCAN_IR_RF0N | FDCAN_IR_RF0L | FDCAN_IR_EW | FDCAN_IR_EP | FDCAN_IR_BO;
-    FDCAN_ILS = FDCAN_ILS_BERR;
+    FDCAN_ILS = FDCAN_ILS_BERR | FDCAN_ILS_PERR;
     FDCAN_ILE = FDCAN_ILE_EINT0 | FDCAN_ILE_EINT1;
     NVIC_IPR_BYTE(G4_IRQ_FDCAN1_IT0) = 0x40u;
     NVIC_IPR_BYTE(G4_IRQ_FDCAN1_IT1) = 0x40u;
@@ -219,7 +219,12 @@ void g4_can_poll(uint64_t now_us)
 {
     if (can.state == HAL_CAN_BUS_OFF && can.recover_armed) {
         uint64_t wait_us = (uint64_t)fdcan_backoff_ms(can.bus_offs_in_a_row) * 1000u;
-        if (now_us - can.bus_off_at_us >= wait_us) {
+        /* The error interrupt writes bus_off_at_us: read the 64-bit value with it masked. */
+        uint32_t primask;
+        __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask)::"memory");
+        uint64_t since = can.bus_off_at_us;
+        __asm__ volatile("msr primask, %0" ::"r"(primask) : "memory");
+        if (now_us - since >= wait_us) {
             can.recover_armed = false;
             can.recovered_at_us = now_us;
             can.stats.recoveries++;

@@ -75,6 +75,12 @@ int g4_servo_enable(bool enable);
 /* Commands three joint angles; HAL_EIO when any had to be limited to its calibration. */
 int g4_servo_write(const float position[HAL_JOINTS]);
 
+/* True while store code reads or writes the parameter pages: an ECC double error there is
+ * then expected (a save cut short) and survivable (see the NMI handler in startup.c). */
+extern volatile bool g4_params_busy;
+/* ECC double errors met in the parameter pages since reset. */
+extern volatile uint32_t g4_flash_ecc_errors;
+
 /* The parameter pages (the last two flash pages) as a pstore flash driver. */
 const pstore_flash_t *g4_flash_params(void);
 

@@ -58,8 +58,11 @@ int main(void)
     node_config_t cfg;
     node_config_default(&cfg, (uint8_t)LEG_NODE_ID, (uint8_t)LEG_LEG_INDEX, (uint8_t)LEG_LEG_COUNT);
     if (node_init(&g4_node, hal, &cfg, g4_time_us()) != HAL_OK) {
+        /* A build-time configuration the node refuses: stay silent and safe (outputs never
+         * enabled), without a watchdog reset loop. */
         for (;;) {
-            __asm__ volatile("wfi");
+            g4_wait_tick();
+            g4_iwdg_kick();
         }
     }
     g4_can_set_state_callback(state_to_node, &g4_node);

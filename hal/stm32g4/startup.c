@@ -2,6 +2,7 @@
  * controller (NVIC)" lists the vectors; ARMv7-M B1.5 the exception model). */
 #include <stdint.h>
 
+#include "g4.h"
 #include "stm32g4_regs.h"
 
 /* Symbols of stm32g4.ld. */
@@ -16,6 +17,7 @@ extern int main(void);
 
 void Reset_Handler(void);
 void g4_fault_handler(void);
+void g4_nmi_handler(void);
 void SysTick_Handler(void);
 void FDCAN1_IT0_IRQHandler(void);
 void FDCAN1_IT1_IRQHandler(void);
@@ -55,6 +57,22 @@ void g4_fault_handler(void)
     }
 }
 
+/* Flash ECC double errors raise an NMI (RM0440 "Embedded flash memory", error code
+ * correction). A save cut short by a reset can leave such a double word in the parameter
+ * pages; reading it must not stop the board. While the store code is reading those pages
+ * (g4_params_busy) the flag is cleared and the read goes on with whatever it returned, which
+ * the store's CRC then rejects. Any other NMI is a fault. */
+void g4_nmi_handler(void)
+{
+    uint32_t eccr = FLASH_ECCR;
+    if ((eccr & FLASH_ECCR_ECCD) != 0u && g4_params_busy) {
+        FLASH_ECCR = eccr | FLASH_ECCR_ECCD; /* write 1 to clear */
+        g4_flash_ecc_errors = g4_flash_ecc_errors + 1u;
+        return;
+    }
+    g4_fault_handler();
+}
+
 typedef void (*g4_vector_t)(void);
 
 /* Ten fault entries at a time: the table below lists every vector in order. */
@@ -65,7 +83,7 @@ typedef void (*g4_vector_t)(void);
 __attribute__((section(".isr_vector"), used)) static const g4_vector_t g4_vectors[] = {
     (g4_vector_t)(uintptr_t)__stack_top__,
     Reset_Handler,
-    F_, /* NMI */
+    g4_nmi_handler,
     F_, /* HardFault */
     F_, /* MemManage */
     F_, /* BusFault */

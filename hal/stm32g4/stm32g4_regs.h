@@ -35,6 +35,8 @@
 #define FLASH_KEYR             G4_REG(FLASH_BASE_ADDR + 0x08u)
 #define FLASH_SR               G4_REG(FLASH_BASE_ADDR + 0x10u)
 #define FLASH_CR               G4_REG(FLASH_BASE_ADDR + 0x14u)
+#define FLASH_ECCR             G4_REG(FLASH_BASE_ADDR + 0x18u)
+#define FLASH_ECCR_ECCD        (1u << 31) /* double ECC error detected (raises NMI); write 1 to clear */
 #define FLASH_ACR_LATENCY_MASK 0xFu
 #define FLASH_ACR_PRFTEN       (1u << 8)
 #define FLASH_ACR_ICEN         (1u << 9)
@@ -179,7 +181,8 @@
 #define FDCAN_IR_EW       (1u << 18)
 #define FDCAN_IR_BO       (1u << 19)
 #define FDCAN_ILS_RXFIFO0 (1u << 0) /* group of RF0N RF0F RF0L -> line 1 when set */
-#define FDCAN_ILS_BERR    (1u << 5) /* group of EP, EW, BO, ELO -> line 1 when set */
+#define FDCAN_ILS_BERR    (1u << 5) /* bit and line error group (EP, ELO) -> line 1 */
+#define FDCAN_ILS_PERR    (1u << 6) /* protocol error group (EW, BO, ARA, PED, PEA, WDI) -> 1 */
 #define FDCAN_ILE_EINT0   (1u << 0)
 #define FDCAN_ILE_EINT1   (1u << 1)
 #define FDCAN_RXF0S_FL(v) ((v)&0xFu)

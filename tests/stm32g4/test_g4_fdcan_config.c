@@ -195,8 +195,8 @@ static void rx_elements_decode_round_trip(void **state)
     (void)state;
     for (uint32_t len = 0; len <= 8u; len++) {
         proto_frame_t f = {0x7FFu - len, (uint8_t)len, 0, {0}};
-        for (uint32_t i = 0; i < len; i++) {
-            f.data[i] = (uint8_t)(0xA0u + i);
+        for (uint32_t i = 0; i < PROTO_FRAME_MAX_LEN; i++) {
+            f.data[i] = i < len ? (uint8_t)(0xA0u + i) : 0u; /* bytes past len are zero */
         }
         uint32_t w[FDCAN_ELEMENT_WORDS];
         assert_int_equal(fdcan_tx_element(&f, w), HAL_OK);

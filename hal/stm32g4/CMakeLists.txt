@@ -35,6 +35,7 @@ leg_embedded_flags(${image})
 set(check ${CMAKE_CURRENT_SOURCE_DIR}/check-image)
 add_custom_command(TARGET ${image} POST_BUILD
   COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${image}> $<TARGET_FILE_DIR:${image}>/${image}.bin
+  COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:${image}> $<TARGET_FILE_DIR:${image}>/${image}.hex
   COMMAND ${check} $<TARGET_FILE:${image}> ${LEG_G4_FLASH_BUDGET} ${LEG_G4_RAM_BUDGET}
   VERBATIM)
 

@@ -63,6 +63,42 @@ static void ik_solve_cost(void **state)
     assert_true(ok > (uint32_t)ITERATIONS / 2u); /* the grid lies in the workspace */
 }
 
+/* Telemetry packing: what a tick that sends LEG_STATE and FOOT adds to a quiet one. */
+static void telemetry_pack_cost(void **state)
+{
+    (void)state;
+    uint64_t overhead = bench_overhead();
+    proto_frame_t f;
+    uint32_t ok = 0;
+    uint64_t t0 = bench_now();
+    for (int i = 0; i < ITERATIONS; i++) {
+        proto_leg_state_t m = {{0.1f * (float)(i % 7), -0.5f, 1.2f}, 3, 1, 0, 0};
+        ok += proto_pack_leg_state(1, &m, &f) == PROTO_OK;
+    }
+    uint64_t leg = bench_units(bench_now() - t0 - overhead);
+    t0 = bench_now();
+    for (int i = 0; i < ITERATIONS; i++) {
+        proto_foot_t m = {0.05f, 0.1f * (float)(i % 3), -0.3f, 1, 0.25f};
+        ok += proto_pack_foot(1, &m, &f) == PROTO_OK;
+    }
+    uint64_t foot = bench_units(bench_now() - t0 - overhead);
+    t0 = bench_now();
+    proto_gait_clock_t gc;
+    for (int i = 0; i < ITERATIONS; i++) {
+        proto_gait_clock_t m = {0.001f * (float)(i % 997), 1.0f, (uint16_t)i, 1, 1};
+        ok += proto_pack_gait_clock(&m, &f) == PROTO_OK;
+        ok += proto_unpack_gait_clock(&f, &gc) == PROTO_OK;
+    }
+    uint64_t clock = bench_units(bench_now() - t0 - overhead);
+    print_message("bench_node: proto_pack_leg_state      %8lu %s/call\n",
+                  (unsigned long)(leg / ITERATIONS), BENCH_UNIT);
+    print_message("bench_node: proto_pack_foot           %8lu %s/call\n",
+                  (unsigned long)(foot / ITERATIONS), BENCH_UNIT);
+    print_message("bench_node: gait clock pack+unpack    %8lu %s/call\n",
+                  (unsigned long)(clock / ITERATIONS), BENCH_UNIT);
+    assert_int_equal(ok, 4u * (uint32_t)ITERATIONS);
+}
+
 /* A HAL that accepts everything and does nothing: only the core's cost is measured. */
 static uint32_t sent;
 static int stub_send(void *ctx, const proto_frame_t *f)
@@ -110,7 +146,8 @@ typedef struct window {
     uint32_t ticks;
     uint32_t transition_ticks;
     uint64_t transition_worst;
-    uint64_t worst_quiet; /* worst tick that received no frame */
+    uint64_t worst_quiet;  /* worst tick that received no frame */
+    uint64_t worst_silent; /* worst tick that neither received nor sent a frame */
 } window_t;
 
 static void feed(node_t *n, const proto_frame_t *f, uint64_t t_us)
@@ -170,9 +207,11 @@ static void node_tick_cost(void **state)
             assert_int_equal(proto_pack_node_cmd(0, &c, &f), PROTO_OK);
             feed(n, &f, t_us);
         }
+        uint32_t sent_before = sent;
         uint64_t t0 = bench_now();
         node_tick(n, t_us);
         uint64_t dt = bench_now() - t0;
+        bool sent_any = sent != sent_before;
         dt = bench_units(dt > overhead ? dt - overhead : 0u);
         node_status_t st;
         node_get_status(n, &st);
@@ -193,6 +232,9 @@ static void node_tick_cost(void **state)
             if (!fed) {
                 w->worst_quiet = dt > w->worst_quiet ? dt : w->worst_quiet;
             }
+            if (!fed && !sent_any) {
+                w->worst_silent = dt > w->worst_silent ? dt : w->worst_silent;
+            }
             w->sum += dt;
             w->ticks++;
             w->worst = dt > w->worst ? dt : w->worst;
@@ -209,16 +251,19 @@ static void node_tick_cost(void **state)
     node_status_t st;
     node_get_status(n, &st);
     print_message("bench_node: node_tick, walking        mean %6lu  worst %6lu %s (%lu ticks; "
-                  "worst without a received frame %lu)\n",
+                  "worst without a received frame %lu, without any frame in or out %lu)\n",
                   (unsigned long)(steady.sum / steady.ticks), (unsigned long)steady.worst,
-                  BENCH_UNIT, (unsigned long)steady.ticks, (unsigned long)steady.worst_quiet);
-    print_message("bench_node: node_tick, walk -> trot   mean %6lu  worst %6lu %s (%lu ticks "
-                  "after the switch; transition started in tick %lu of them; %lu flagged in "
-                  "transition, worst of those %lu; worst without a received frame %lu)\n",
-                  (unsigned long)(change.sum / change.ticks), (unsigned long)change.worst,
-                  BENCH_UNIT, (unsigned long)change.ticks, (unsigned long)transition_started_ms,
-                  (unsigned long)change.transition_ticks, (unsigned long)change.transition_worst,
-                  (unsigned long)change.worst_quiet);
+                  BENCH_UNIT, (unsigned long)steady.ticks, (unsigned long)steady.worst_quiet,
+                  (unsigned long)steady.worst_silent);
+    print_message(
+        "bench_node: node_tick, walk -> trot   mean %6lu  worst %6lu %s (%lu ticks "
+        "after the switch; transition started in tick %lu of them; %lu flagged in "
+        "transition, worst of those %lu; worst without a received frame %lu, without any frame "
+        "in or out %lu)\n",
+        (unsigned long)(change.sum / change.ticks), (unsigned long)change.worst, BENCH_UNIT,
+        (unsigned long)change.ticks, (unsigned long)transition_started_ms,
+        (unsigned long)change.transition_ticks, (unsigned long)change.transition_worst,
+        (unsigned long)change.worst_quiet, (unsigned long)change.worst_silent);
 #ifdef LEG_TARGET
     print_message("bench_node: goal <= 3000 instructions per tick: walking mean %lu%%, "
                   "worst tick of the transition %lu%% of the goal\n",
@@ -241,6 +286,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(ik_solve_cost),
+        cmocka_unit_test(telemetry_pack_cost),
         cmocka_unit_test(node_tick_cost),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

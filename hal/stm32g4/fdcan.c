@@ -131,8 +131,9 @@ int g4_can_init(uint32_t bitrate, uint16_t sample_permille, fdcan_timing_status_
     FDCAN_IE = FDCAN_IR_RF0N | FDCAN_IR_RF0L | FDCAN_IR_EW | FDCAN_IR_EP | FDCAN_IR_BO;
     FDCAN_ILS = FDCAN_ILS_BERR | FDCAN_ILS_PERR;
     FDCAN_ILE = FDCAN_ILE_EINT0 | FDCAN_ILE_EINT1;
-    NVIC_IPR_BYTE(G4_IRQ_FDCAN1_IT0) = 0x40u;
-    NVIC_IPR_BYTE(G4_IRQ_FDCAN1_IT1) = 0x40u;
+    /* Priority 4 of 16 (upper nibble) for IRQ 21 and 22: bytes 1 and 2 of IPR5. */
+    NVIC_IPR(G4_IRQ_FDCAN1_IT0 / 4u) =
+        (NVIC_IPR(G4_IRQ_FDCAN1_IT0 / 4u) & ~0x00FFFF00u) | 0x00404000u;
     NVIC_ISER(0) = (1u << G4_IRQ_FDCAN1_IT0) | (1u << G4_IRQ_FDCAN1_IT1);
     leave_config();
     can.state = HAL_CAN_ERROR_ACTIVE;
@@ -221,9 +222,9 @@ void g4_can_poll(uint64_t now_us)
         uint64_t wait_us = (uint64_t)fdcan_backoff_ms(can.bus_offs_in_a_row) * 1000u;
         /* The error interrupt writes bus_off_at_us: read the 64-bit value with it masked. */
         uint32_t primask;
-        __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask)::"memory");
+        G4_IRQ_SAVE(primask);
         uint64_t since = can.bus_off_at_us;
-        __asm__ volatile("msr primask, %0" ::"r"(primask) : "memory");
+        G4_IRQ_RESTORE(primask);
         if (now_us - since >= wait_us) {
             can.recover_armed = false;
             can.recovered_at_us = now_us;
@@ -231,11 +232,6 @@ void g4_can_poll(uint64_t now_us)
             /* Hardware set INIT on bus-off; clearing it starts the recovery sequence. */
             FDCAN_CCCR &= ~FDCAN_CCCR_INIT;
         }
-    }
-    /* Two seconds without a bus-off: the next one starts the backoff from 10 ms again. */
-    if (can.state != HAL_CAN_BUS_OFF && can.bus_offs_in_a_row > 0u &&
-        now_us - can.recovered_at_us > 2000000u) {
-        can.bus_offs_in_a_row = 0u;
     }
 }
 
@@ -281,11 +277,16 @@ void FDCAN1_IT1_IRQHandler(void)
     FDCAN_IR = ir;
     hal_can_state_t st = state_from_psr(FDCAN_PSR);
     if (st == HAL_CAN_BUS_OFF && can.state != HAL_CAN_BUS_OFF) {
+        uint64_t now = g4_time_us();
         can.stats.bus_offs++;
+        /* Two seconds on the bus since the last recovery: this one starts from 10 ms again. */
+        if (can.stats.recoveries > 0u && now - can.recovered_at_us > 2000000u) {
+            can.bus_offs_in_a_row = 0u;
+        }
         if (can.bus_offs_in_a_row < 0xFFFFu) {
             can.bus_offs_in_a_row = can.bus_offs_in_a_row + 1u;
         }
-        can.bus_off_at_us = g4_time_us();
+        can.bus_off_at_us = now;
     }
     report_state(st);
 }

@@ -7,7 +7,18 @@
 
 #include <stdint.h>
 
-#define G4_REG(addr) (*(volatile uint32_t *)(uintptr_t)(addr))
+#ifdef G4_FAKE_REGS
+/* Host tests of the drivers: every access goes through the test's register model. */
+volatile uint32_t *g4_fake_reg(uint32_t addr);
+#define G4_REG(addr)       (*g4_fake_reg((uint32_t)(addr)))
+#define G4_IRQ_SAVE(pm)    ((pm) = 0u)
+#define G4_IRQ_RESTORE(pm) ((void)(pm))
+#else
+#define G4_REG(addr)       (*(volatile uint32_t *)(uintptr_t)(addr))
+/* Masks interrupts, keeping the previous PRIMASK in pm; G4_IRQ_RESTORE puts it back. */
+#define G4_IRQ_SAVE(pm)    __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(pm)::"memory")
+#define G4_IRQ_RESTORE(pm) __asm__ volatile("msr primask, %0" ::"r"(pm) : "memory")
+#endif
 
 /* ---- Cortex-M4 core (ARMv7-M ARM B3.2 System Control Block, B3.3 SysTick, B3.4 NVIC) ---- */
 #define SCB_CPACR          G4_REG(0xE000ED88u)
@@ -21,8 +32,8 @@
 #define SYST_CSR_CLKSOURCE (1u << 2) /* processor clock */
 #define NVIC_ISER(n)       G4_REG(0xE000E100u + 4u * (n))
 #define NVIC_ICER(n)       G4_REG(0xE000E180u + 4u * (n))
-#define NVIC_IPR_BYTE(irq) (*(volatile uint8_t *)(uintptr_t)(0xE000E400u + (irq)))
-#define SCB_AIRCR_SYSRESET 0x05FA0004u /* VECTKEY | SYSRESETREQ */
+#define NVIC_IPR(n)        G4_REG(0xE000E400u + 4u * (n)) /* four 8-bit priorities each */
+#define SCB_AIRCR_SYSRESET 0x05FA0004u                    /* VECTKEY | SYSRESETREQ */
 
 /* Interrupt numbers (RM0440 "Nested vectored interrupt controller (NVIC)", vector table). */
 #define G4_IRQ_FDCAN1_IT0 21u

@@ -10,6 +10,13 @@ foreach(t IN ITEMS fdcan_config servo_map pstore)
   endif()
 endforeach()
 
+# The FDCAN driver itself against a register model (G4_FAKE_REGS routes every register access
+# through the test), on the host and on the target.
+leg_add_test(test_g4_fdcan_driver TARGET LABELS unit SOURCES test_g4_fdcan_driver.c
+             ${G4}/fdcan.c ${G4}/fdcan_config.c LIBS leghal legproto)
+target_include_directories(test_g4_fdcan_driver PRIVATE ${G4})
+target_compile_definitions(test_g4_fdcan_driver PRIVATE G4_FAKE_REGS=1)
+
 # The node image's size report and budget check (the post-build step runs it too), and proof
 # that the check can fail: the same image against a 4 KiB / 1 KiB budget.
 if(CMAKE_CROSSCOMPILING AND TARGET leg_node_stm32g4)

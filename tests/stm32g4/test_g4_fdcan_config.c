@@ -5,6 +5,8 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <string.h>
+
 #include "fdcan_config.h"
 
 /* Every computed timing must describe exactly the requested rate within the NBTP ranges. */
@@ -194,7 +196,10 @@ static void rx_elements_decode_round_trip(void **state)
 {
     (void)state;
     for (uint32_t len = 0; len <= 8u; len++) {
-        proto_frame_t f = {0x7FFu - len, (uint8_t)len, 0, {0}};
+        proto_frame_t f;
+        memset(&f, 0, sizeof f); /* padding too: the whole struct is compared below */
+        f.id = 0x7FFu - len;
+        f.len = (uint8_t)len;
         for (uint32_t i = 0; i < PROTO_FRAME_MAX_LEN; i++) {
             f.data[i] = i < len ? (uint8_t)(0xA0u + i) : 0u; /* bytes past len are zero */
         }

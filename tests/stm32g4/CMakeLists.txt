@@ -16,6 +16,13 @@ leg_add_test(test_g4_fdcan_driver TARGET LABELS unit SOURCES test_g4_fdcan_drive
              ${G4}/fdcan.c ${G4}/fdcan_config.c LIBS leghal legproto)
 target_include_directories(test_g4_fdcan_driver PRIVATE ${G4})
 target_compile_definitions(test_g4_fdcan_driver PRIVATE G4_FAKE_REGS=1)
+leg_add_test(test_g4_servo_driver TARGET LABELS unit SOURCES test_g4_servo_driver.c
+             ${G4}/servo.c ${G4}/servo_map.c LIBS leghal legproto)
+target_include_directories(test_g4_servo_driver PRIVATE ${G4})
+target_compile_definitions(test_g4_servo_driver PRIVATE G4_FAKE_REGS=1)
+if(NOT CMAKE_CROSSCOMPILING)
+  target_link_libraries(test_g4_servo_driver PRIVATE m)
+endif()
 
 # The node image's size report and budget check (the post-build step runs it too), and proof
 # that the check can fail: the same image against a 4 KiB / 1 KiB budget.

@@ -8,6 +8,9 @@ target_compile_definitions(leg_target_runtime PUBLIC LEG_TARGET=1)
 # libm last on the line: the core library needs sqrtf, atan2f, ... from newlib.
 target_link_libraries(leg_target_runtime INTERFACE m)
 leg_embedded_flags(leg_target_runtime)
+# Plain objects even in a link-time-optimised build: the reset handler calls main(argc, argv)
+# whatever the test declared, and the profiler's handler refers to C from assembly.
+target_compile_options(leg_target_runtime PRIVATE -fno-lto)
 set(LEG_MPS2_LDSCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an386.ld)
 target_link_options(leg_target_runtime INTERFACE -T${LEG_MPS2_LDSCRIPT} -nostartfiles
                     --specs=rdimon.specs)

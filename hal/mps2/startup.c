@@ -16,7 +16,9 @@ extern uint32_t __bss_end__[];
 extern uint32_t __stack_top__[];
 extern uint32_t __stack_limit__[];
 
-extern int main(void);
+/* As crt0 does: tests define main(void) or main(int, char **); both take these arguments
+ * (this file is compiled without link-time optimisation, which would compare the two). */
+extern int main(int argc, char **argv);
 extern void initialise_monitor_handles(void);
 
 void Reset_Handler(void);
@@ -40,9 +42,9 @@ void _fini(void);
 #define SYST_RELOAD        0x00FFFFFFu
 
 /* Newlib's init/fini hooks; C needs neither, but the library references them. */
-void _init(void) {}
+__attribute__((used)) void _init(void) {}
 
-void _fini(void) {}
+__attribute__((used)) void _fini(void) {}
 
 /* Semihosting SYS_EXIT_EXTENDED: stops qemu with `code` as its exit status, from any
  * context (a fault included), without touching newlib's state. */
@@ -133,7 +135,8 @@ static uint32_t leg_prof_pc[LEG_TARGET_PROFILE_MAX];
 static volatile uint32_t leg_prof_n;
 static volatile uint32_t leg_prof_missed;
 
-void leg_profile_sample(const uint32_t *frame)
+/* used: only the handler's assembly refers to it (link-time optimisation must keep it). */
+__attribute__((used)) void leg_profile_sample(const uint32_t *frame)
 {
     TIMER0_INTCLEAR = 1u;
     uint32_t n = leg_prof_n;
@@ -186,6 +189,42 @@ static uint32_t leg_words(const uint32_t *from, const uint32_t *to)
     return (uint32_t)(((uintptr_t)to - (uintptr_t)from) / sizeof(uint32_t));
 }
 
+/* The command line qemu was given (run-qemu's args, semihosting SYS_GET_CMDLINE), split at
+ * spaces into at most 15 arguments; argv[0] is "test" when there is none. */
+static char leg_cmdline[256];
+static char *leg_argv[16];
+
+static int leg_args(void)
+{
+    uint32_t block[2] = {(uint32_t)(uintptr_t)leg_cmdline, sizeof leg_cmdline - 1u};
+    register uint32_t r0 __asm__("r0") = 0x15u;
+    register uint32_t *r1 __asm__("r1") = block;
+    __asm__ volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
+    int argc = 0;
+    if (r0 == 0u) {
+        leg_cmdline[block[1] < sizeof leg_cmdline ? block[1] : sizeof leg_cmdline - 1u] = '\0';
+        char *p = leg_cmdline;
+        while (*p != '\0' && argc < 15) {
+            while (*p == ' ') {
+                *p++ = '\0';
+            }
+            if (*p == '\0') {
+                break;
+            }
+            leg_argv[argc++] = p;
+            while (*p != '\0' && *p != ' ') {
+                p++;
+            }
+        }
+    }
+    if (argc == 0) {
+        static char name[] = "test";
+        leg_argv[argc++] = name;
+    }
+    leg_argv[argc] = NULL;
+    return argc;
+}
+
 void Reset_Handler(void)
 {
     /* Full access to CP10/CP11 before any float instruction can run (ARMv7-M B3.2.20). */
@@ -206,7 +245,8 @@ void Reset_Handler(void)
     SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
 
     initialise_monitor_handles();
-    int failures = main();
+    int argc = leg_args();
+    int failures = main(argc, leg_argv);
     (void)fflush(stdout);
     exit(failures);
 }

@@ -62,8 +62,8 @@ bool g4_clock_init(void)
 
     /* Above 80 MHz the switch goes through AHB / 2 for at least 1 us (RM0440 "Reset and
      * clock control", system clock switch), then to full speed. */
-    RCC_CFGR = (RCC_CFGR & ~(RCC_CFGR_HPRE_MASK | RCC_CFGR_PPRE_MASK | RCC_CFGR_SW_MASK)) |
-               RCC_CFGR_HPRE_DIV2 | RCC_CFGR_SW_PLL;
+    RCC_CFGR = (RCC_CFGR & ~(RCC_CFGR_HPRE_MASK | RCC_CFGR_PPRE_MASK)) | RCC_CFGR_HPRE_DIV2;
+    RCC_CFGR = (RCC_CFGR & ~RCC_CFGR_SW_MASK) | RCC_CFGR_SW_PLL;
     (void)wait_set(&RCC_CFGR, RCC_CFGR_SWS_MASK, RCC_CFGR_SWS_PLL);
     for (volatile uint32_t i = 0; i < 200u; i++) {
     }

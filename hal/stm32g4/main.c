@@ -40,7 +40,7 @@ static bool rx_to_ring(void *user, const proto_frame_t *frame, uint64_t t_us)
 
 int main(void)
 {
-    /* The clock first (a missing crystal costs up to ~0.5 s of HSE time-out), then the
+    /* The clock first (a missing crystal costs up to about a second of HSE time-out), then the
      * watchdog: from here on a hang or a fault (whose handler just stops) ends in a reset
      * with the outputs off. The node re-arms it with its own timeout. */
     (void)g4_clock_init();

@@ -78,8 +78,8 @@ bool g4_clock_init(void)
 static volatile uint32_t g4_ms;
 static volatile bool g4_tick_flag;
 
-void SysTick_Handler(void);
-void SysTick_Handler(void)
+void G4_SYSTICK_HANDLER(void);
+void G4_SYSTICK_HANDLER(void)
 {
     (void)SYST_CSR; /* clears COUNTFLAG, see g4_time_us */
     g4_ms = g4_ms + 1u;
@@ -97,14 +97,14 @@ uint64_t g4_time_us(void)
 {
     /* With interrupts masked, a wrap not yet counted by the handler shows as COUNTFLAG. */
     uint32_t primask;
-    __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask)::"memory");
+    G4_IRQ_SAVE(primask);
     uint32_t ms = g4_ms;
     uint32_t count = SYST_CVR;
     if ((SYST_CSR & (1u << 16)) != 0u) {
         ms++;
         count = SYST_CVR;
     }
-    __asm__ volatile("msr primask, %0" ::"r"(primask) : "memory");
+    G4_IRQ_RESTORE(primask);
     uint32_t elapsed = SYSTICK_RELOAD - count;
     return (uint64_t)ms * 1000u + elapsed / (G4_SYSCLK_HZ / 1000000u);
 }
@@ -112,13 +112,13 @@ uint64_t g4_time_us(void)
 void g4_wait_tick(void)
 {
     for (;;) {
-        __asm__ volatile("cpsid i" ::: "memory");
+        G4_IRQ_DISABLE();
         bool ticked = g4_tick_flag;
         g4_tick_flag = false;
         if (!ticked) {
-            __asm__ volatile("wfi"); /* a pending interrupt ends it even while masked */
+            G4_WFI(); /* a pending interrupt ends it even while masked */
         }
-        __asm__ volatile("cpsie i" ::: "memory");
+        G4_IRQ_ENABLE();
         if (ticked) {
             return;
         }
@@ -138,7 +138,7 @@ int g4_iwdg_start(uint32_t timeout_ms)
     uint32_t pr = 0;
     uint32_t reload = 0;
     for (pr = 0; pr <= 6u; pr++) {
-        reload = (uint32_t)(((uint64_t)timeout_ms * LSI_HZ) / (1000u * (4u << pr)));
+        reload = (uint32_t)(((uint64_t)timeout_ms * LSI_HZ) / ((uint64_t)1000u * (4u << pr)));
         if (reload <= 0xFFFu) {
             break;
         }

@@ -7,8 +7,16 @@
 #define LEG_G4_FLASH_KB 128u
 #endif
 
-/* The last two pages, as placed by stm32g4.ld. */
-extern const uint8_t __params_start__[];
+/* The last two pages, as placed by stm32g4.ld; a host test supplies their model instead. */
+#ifdef G4_FAKE_REGS
+extern uint8_t g4_fake_params[2u * FLASH_PAGE_SIZE];
+#define PARAMS_MEM g4_fake_params
+#else
+extern uint8_t __params_start__[]; /* written only through the flash controller */
+#define PARAMS_MEM __params_start__
+#endif
+/* Where they sit in flash (the linker script puts them at the very end). */
+#define PARAMS_FLASH_ADDR (FLASH_ORIGIN + LEG_G4_FLASH_KB * 1024u - 2u * FLASH_PAGE_SIZE)
 
 static bool flash_wait_idle(void)
 {
@@ -49,9 +57,9 @@ static int flash_finish(uint32_t clear_bits)
     return ok ? HAL_OK : HAL_EIO;
 }
 
-static uintptr_t page_addr(uint32_t page)
+static uint8_t *page_ptr(uint32_t page)
 {
-    return (uintptr_t)__params_start__ + (uintptr_t)page * FLASH_PAGE_SIZE;
+    return PARAMS_MEM + (size_t)page * FLASH_PAGE_SIZE;
 }
 
 static int g4_flash_erase(void *ctx, uint32_t page)
@@ -60,7 +68,7 @@ static int g4_flash_erase(void *ctx, uint32_t page)
     if (page >= PSTORE_PAGES || !flash_unlock()) {
         return HAL_EIO;
     }
-    uint32_t index = (uint32_t)((page_addr(page) - FLASH_ORIGIN) / FLASH_PAGE_SIZE);
+    uint32_t index = (PARAMS_FLASH_ADDR - FLASH_ORIGIN) / FLASH_PAGE_SIZE + page;
     uint32_t bank = 0;
     if (LEG_G4_FLASH_KB > 128u) {
         /* Dual-bank parts (DBANK = 1): pages are numbered within each half. */
@@ -86,7 +94,8 @@ static int g4_flash_program(void *ctx, uint32_t page, uint32_t offset, const uin
         return HAL_EIO;
     }
     FLASH_CR = (FLASH_CR & ~FLASH_CR_PER) | FLASH_CR_PG;
-    volatile uint32_t *dst = (volatile uint32_t *)(page_addr(page) + offset);
+    /* Flash is programmed by plain word stores while PG is set. */
+    volatile uint32_t *dst = (volatile uint32_t *)(void *)(page_ptr(page) + offset);
     int rc = HAL_OK;
     for (size_t i = 0; i < len && rc == HAL_OK; i += 8u) {
         uint32_t lo = (uint32_t)src[i] | ((uint32_t)src[i + 1u] << 8) |
@@ -108,7 +117,7 @@ static int g4_flash_program(void *ctx, uint32_t page, uint32_t offset, const uin
 static const uint8_t *g4_flash_map(void *ctx, uint32_t page)
 {
     (void)ctx;
-    return (const uint8_t *)page_addr(page);
+    return page_ptr(page);
 }
 
 static const pstore_flash_t g4_params_flash = {NULL, FLASH_PAGE_SIZE, g4_flash_erase,

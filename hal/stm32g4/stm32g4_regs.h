@@ -13,11 +13,21 @@ volatile uint32_t *g4_fake_reg(uint32_t addr);
 #define G4_REG(addr)       (*g4_fake_reg((uint32_t)(addr)))
 #define G4_IRQ_SAVE(pm)    ((pm) = 0u)
 #define G4_IRQ_RESTORE(pm) ((void)(pm))
+#define G4_IRQ_DISABLE()   ((void)0)
+#define G4_IRQ_ENABLE()    ((void)0)
+#define G4_WFI()           ((void)0)
+/* The SysTick handler keeps its vector name only on the board (the qemu runtime has its own). */
+#define G4_SYSTICK_HANDLER g4_systick_handler
 #else
+#define G4_SYSTICK_HANDLER SysTick_Handler
 #define G4_REG(addr)       (*(volatile uint32_t *)(uintptr_t)(addr))
 /* Masks interrupts, keeping the previous PRIMASK in pm; G4_IRQ_RESTORE puts it back. */
 #define G4_IRQ_SAVE(pm)    __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(pm)::"memory")
 #define G4_IRQ_RESTORE(pm) __asm__ volatile("msr primask, %0" ::"r"(pm) : "memory")
+#define G4_IRQ_DISABLE()   __asm__ volatile("cpsid i" ::: "memory")
+#define G4_IRQ_ENABLE()    __asm__ volatile("cpsie i" ::: "memory")
+/* Sleeps until an interrupt is pending (also when masked: the wake-up does not need entry). */
+#define G4_WFI()           __asm__ volatile("wfi" ::: "memory")
 #endif
 
 /* ---- Cortex-M4 core (ARMv7-M ARM B3.2 System Control Block, B3.3 SysTick, B3.4 NVIC) ---- */

@@ -14,9 +14,10 @@ set(LEG_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16")
 set(CMAKE_C_FLAGS_INIT
     "${LEG_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-common -fno-math-errno")
 set(CMAKE_ASM_FLAGS_INIT "${LEG_CPU_FLAGS}")
-# Release on the boards is -O2, not CMake's -O3: with link-time optimisation (the cortex-m4
-# preset) it gives the best node tick per byte (tests/target/bench_node).
-set(CMAKE_C_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
+# Release on the boards is -O2, not CMake's -O3 (which CMake would append to an _INIT value):
+# with link-time optimisation (the cortex-m4 preset) it gives the best node tick per byte of
+# flash (tests/target/bench_node).
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "C flags of Release builds (boards)")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${LEG_CPU_FLAGS} -Wl,--gc-sections")
 
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

@@ -23,6 +23,14 @@ target_compile_definitions(test_g4_servo_driver PRIVATE G4_FAKE_REGS=1)
 if(NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(test_g4_servo_driver PRIVATE m)
 endif()
+leg_add_test(test_g4_flash_driver TARGET LABELS unit SOURCES test_g4_flash_driver.c
+             ${G4}/flash.c ${G4}/pstore.c LIBS leghal legproto)
+target_include_directories(test_g4_flash_driver PRIVATE ${G4})
+target_compile_definitions(test_g4_flash_driver PRIVATE G4_FAKE_REGS=1 LEG_G4_FLASH_KB=128u)
+leg_add_test(test_g4_clock_driver TARGET LABELS unit SOURCES test_g4_clock_driver.c
+             ${G4}/clock.c LIBS leghal legproto)
+target_include_directories(test_g4_clock_driver PRIVATE ${G4})
+target_compile_definitions(test_g4_clock_driver PRIVATE G4_FAKE_REGS=1 LEG_G4_HSE_HZ=24000000u)
 
 # The node image's size report and budget check (the post-build step runs it too), and proof
 # that the check can fail: the same image against a 4 KiB / 1 KiB budget.

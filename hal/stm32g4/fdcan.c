@@ -21,6 +21,7 @@ static struct {
     uint64_t recovered_at_us;
     g4_can_stats_t stats;
     fdcan_filter_image_t filters;
+    uint32_t bitrate;
 } can;
 
 /* Error state from the protocol status register; PSR is read once (reading clears LEC). */
@@ -120,6 +121,8 @@ int g4_can_init(uint32_t bitrate, uint16_t sample_permille, fdcan_timing_status_
     FDCAN_CKDIV = 0u; /* kernel clock undivided */
     FDCAN_CCCR &= ~(FDCAN_CCCR_FDOE | FDCAN_CCCR_BRSE | FDCAN_CCCR_DAR); /* classic, retries */
     FDCAN_NBTP = fdcan_timing_nbtp(&t);
+    FDCAN_TSCC = FDCAN_TSCC_TSS_INTERNAL; /* RX elements carry their start-of-frame time */
+    can.bitrate = bitrate;
     for (uint32_t w = 0; w < FDCAN_SRAM_WORDS; w++) {
         FDCAN_SRAM_WORD(4u * w) = 0u;
     }
@@ -249,7 +252,8 @@ void FDCAN1_IT0_IRQHandler(void)
         can.stats.rx_lost++;
     }
     uint64_t now = g4_time_us();
-    for (uint32_t n = 0; n < 3u; n++) { /* FIFO 0 holds 3 elements */
+    uint16_t tscv = (uint16_t)FDCAN_TSCV; /* the controller's bit-time counter, now */
+    for (uint32_t n = 0; n < 3u; n++) {   /* FIFO 0 holds 3 elements */
         uint32_t s = FDCAN_RXF0S;
         if (FDCAN_RXF0S_FL(s) == 0u) {
             break;
@@ -264,7 +268,8 @@ void FDCAN1_IT0_IRQHandler(void)
         proto_frame_t f;
         fdcan_rx_element(w, &f);
         can.stats.rx_frames++;
-        if (can.sink == NULL || !can.sink(can.sink_user, &f, now)) {
+        uint64_t t = fdcan_rx_time_us(now, tscv, (uint16_t)w[1], can.bitrate, &f);
+        if (can.sink == NULL || !can.sink(can.sink_user, &f, t)) {
             can.stats.rx_dropped++;
         }
     }

@@ -209,3 +209,21 @@ void fdcan_rx_element(const uint32_t words[FDCAN_ELEMENT_WORDS], proto_frame_t *
         frame->data[i] = (uint8_t)(words[2u + i / 4u] >> (8u * (i % 4u)));
     }
 }
+
+uint64_t fdcan_rx_time_us(uint64_t now_us, uint16_t tscv, uint16_t rx_ts, uint32_t bitrate,
+                          const proto_frame_t *frame)
+{
+    if (bitrate == 0u) {
+        return now_us;
+    }
+    uint32_t since_sof = (uint16_t)(tscv - rx_ts); /* bit times, modulo the counter */
+    /* SOF to the end of EOF without stuffing: 44 bits + data (11-bit id), 64 + data (29-bit). */
+    uint32_t len = frame->len > 8u ? 8u : frame->len;
+    uint32_t frame_bits = ((frame->flags & PROTO_FRAME_EXT) != 0u ? 64u : 44u) +
+                          ((frame->flags & PROTO_FRAME_RTR) != 0u ? 0u : 8u * len);
+    if (frame_bits >= since_sof) {
+        return now_us;
+    }
+    uint64_t ago_us = ((uint64_t)(since_sof - frame_bits) * 1000000u) / bitrate;
+    return ago_us < now_us ? now_us - ago_us : 0u;
+}

@@ -70,6 +70,14 @@ int fdcan_tx_element(const proto_frame_t *frame, uint32_t words[FDCAN_ELEMENT_WO
  * frame; bytes past len zero). Never fails. */
 void fdcan_rx_element(const uint32_t words[FDCAN_ELEMENT_WORDS], proto_frame_t *frame);
 
+/* Reception time of a frame, close to its end as the node's clock tracker wants it: the
+ * controller stamps the start of frame with its 16-bit bit-time counter (rx_ts); tscv is that
+ * counter read at now_us. The frame's nominal length (without stuff bits) is added to reach
+ * its end. The counter wraps after 65,536 bit times (65 ms at 1 Mbit/s), far longer than a
+ * frame waits in the FIFO. Never later than now_us; bitrate 0 gives now_us. */
+uint64_t fdcan_rx_time_us(uint64_t now_us, uint16_t tscv, uint16_t rx_ts, uint32_t bitrate,
+                          const proto_frame_t *frame);
+
 /* Bus-off recovery backoff: how long to wait before rejoining the bus after the n-th bus-off
  * in a row (n >= 1): 10 ms doubled each time, capped at 1 s, so a node with a broken
  * transceiver cannot keep disturbing the bus. n = 0 gives 0. */

@@ -170,47 +170,50 @@ volatile uint32_t *g4_fake_reg(uint32_t addr);
 #define DBGMCU_APB1FZR1_IWDG_STOP (1u << 12)
 
 /* ---- FDCAN1 (RM0440 section 44 "FD controller area network (FDCAN)", 44.4 registers) ---- */
-#define FDCAN1_BASE_ADDR  0x40006400u
-#define FDCAN_CCCR        G4_REG(FDCAN1_BASE_ADDR + 0x18u)
-#define FDCAN_NBTP        G4_REG(FDCAN1_BASE_ADDR + 0x1Cu)
-#define FDCAN_ECR         G4_REG(FDCAN1_BASE_ADDR + 0x40u)
-#define FDCAN_PSR         G4_REG(FDCAN1_BASE_ADDR + 0x44u)
-#define FDCAN_IR          G4_REG(FDCAN1_BASE_ADDR + 0x50u)
-#define FDCAN_IE          G4_REG(FDCAN1_BASE_ADDR + 0x54u)
-#define FDCAN_ILS         G4_REG(FDCAN1_BASE_ADDR + 0x58u)
-#define FDCAN_ILE         G4_REG(FDCAN1_BASE_ADDR + 0x5Cu)
-#define FDCAN_RXGFC       G4_REG(FDCAN1_BASE_ADDR + 0x80u)
-#define FDCAN_RXF0S       G4_REG(FDCAN1_BASE_ADDR + 0x90u)
-#define FDCAN_RXF0A       G4_REG(FDCAN1_BASE_ADDR + 0x94u)
-#define FDCAN_TXBC        G4_REG(FDCAN1_BASE_ADDR + 0xC0u)
-#define FDCAN_TXFQS       G4_REG(FDCAN1_BASE_ADDR + 0xC4u)
-#define FDCAN_TXBAR       G4_REG(FDCAN1_BASE_ADDR + 0xCCu)
-#define FDCAN_CKDIV       G4_REG(0x40006500u) /* FDCAN_CONFIG block: kernel clock divider */
-#define FDCAN_CCCR_INIT   (1u << 0)
-#define FDCAN_CCCR_CCE    (1u << 1)
-#define FDCAN_CCCR_DAR    (1u << 6)
-#define FDCAN_CCCR_FDOE   (1u << 8)
-#define FDCAN_CCCR_BRSE   (1u << 9)
-#define FDCAN_ECR_TEC(v)  ((v)&0xFFu)
-#define FDCAN_ECR_REC(v)  (((v) >> 8) & 0x7Fu)
-#define FDCAN_PSR_EP      (1u << 5)
-#define FDCAN_PSR_EW      (1u << 6)
-#define FDCAN_PSR_BO      (1u << 7)
-#define FDCAN_IR_RF0N     (1u << 0)
-#define FDCAN_IR_RF0L     (1u << 2)
-#define FDCAN_IR_EP       (1u << 17)
-#define FDCAN_IR_EW       (1u << 18)
-#define FDCAN_IR_BO       (1u << 19)
-#define FDCAN_ILS_RXFIFO0 (1u << 0) /* group of RF0N RF0F RF0L -> line 1 when set */
-#define FDCAN_ILS_BERR    (1u << 5) /* bit and line error group (EP, ELO) -> line 1 */
-#define FDCAN_ILS_PERR    (1u << 6) /* protocol error group (EW, BO, ARA, PED, PEA, WDI) -> 1 */
-#define FDCAN_ILE_EINT0   (1u << 0)
-#define FDCAN_ILE_EINT1   (1u << 1)
-#define FDCAN_RXF0S_FL(v) ((v)&0xFu)
-#define FDCAN_RXF0S_GI(v) (((v) >> 8) & 0x3u)
-#define FDCAN_TXFQS_PI(v) (((v) >> 16) & 0x3u)
-#define FDCAN_TXFQS_QF    (1u << 21)
-#define FDCAN_TXBC_TFQM   (1u << 24) /* queue (id order) instead of FIFO */
+#define FDCAN1_BASE_ADDR        0x40006400u
+#define FDCAN_CCCR              G4_REG(FDCAN1_BASE_ADDR + 0x18u)
+#define FDCAN_NBTP              G4_REG(FDCAN1_BASE_ADDR + 0x1Cu)
+#define FDCAN_TSCC              G4_REG(FDCAN1_BASE_ADDR + 0x20u)
+#define FDCAN_TSCV              G4_REG(FDCAN1_BASE_ADDR + 0x24u)
+#define FDCAN_TSCC_TSS_INTERNAL 0x1u /* timestamp counter in bit times (TCP = 0: every bit) */
+#define FDCAN_ECR               G4_REG(FDCAN1_BASE_ADDR + 0x40u)
+#define FDCAN_PSR               G4_REG(FDCAN1_BASE_ADDR + 0x44u)
+#define FDCAN_IR                G4_REG(FDCAN1_BASE_ADDR + 0x50u)
+#define FDCAN_IE                G4_REG(FDCAN1_BASE_ADDR + 0x54u)
+#define FDCAN_ILS               G4_REG(FDCAN1_BASE_ADDR + 0x58u)
+#define FDCAN_ILE               G4_REG(FDCAN1_BASE_ADDR + 0x5Cu)
+#define FDCAN_RXGFC             G4_REG(FDCAN1_BASE_ADDR + 0x80u)
+#define FDCAN_RXF0S             G4_REG(FDCAN1_BASE_ADDR + 0x90u)
+#define FDCAN_RXF0A             G4_REG(FDCAN1_BASE_ADDR + 0x94u)
+#define FDCAN_TXBC              G4_REG(FDCAN1_BASE_ADDR + 0xC0u)
+#define FDCAN_TXFQS             G4_REG(FDCAN1_BASE_ADDR + 0xC4u)
+#define FDCAN_TXBAR             G4_REG(FDCAN1_BASE_ADDR + 0xCCu)
+#define FDCAN_CKDIV             G4_REG(0x40006500u) /* FDCAN_CONFIG block: kernel clock divider */
+#define FDCAN_CCCR_INIT         (1u << 0)
+#define FDCAN_CCCR_CCE          (1u << 1)
+#define FDCAN_CCCR_DAR          (1u << 6)
+#define FDCAN_CCCR_FDOE         (1u << 8)
+#define FDCAN_CCCR_BRSE         (1u << 9)
+#define FDCAN_ECR_TEC(v)        ((v)&0xFFu)
+#define FDCAN_ECR_REC(v)        (((v) >> 8) & 0x7Fu)
+#define FDCAN_PSR_EP            (1u << 5)
+#define FDCAN_PSR_EW            (1u << 6)
+#define FDCAN_PSR_BO            (1u << 7)
+#define FDCAN_IR_RF0N           (1u << 0)
+#define FDCAN_IR_RF0L           (1u << 2)
+#define FDCAN_IR_EP             (1u << 17)
+#define FDCAN_IR_EW             (1u << 18)
+#define FDCAN_IR_BO             (1u << 19)
+#define FDCAN_ILS_RXFIFO0       (1u << 0) /* group of RF0N RF0F RF0L -> line 1 when set */
+#define FDCAN_ILS_BERR          (1u << 5) /* bit and line error group (EP, ELO) -> line 1 */
+#define FDCAN_ILS_PERR          (1u << 6) /* protocol error group (EW, BO, ARA, PED, PEA, WDI) -> 1 */
+#define FDCAN_ILE_EINT0         (1u << 0)
+#define FDCAN_ILE_EINT1         (1u << 1)
+#define FDCAN_RXF0S_FL(v)       ((v)&0xFu)
+#define FDCAN_RXF0S_GI(v)       (((v) >> 8) & 0x3u)
+#define FDCAN_TXFQS_PI(v)       (((v) >> 16) & 0x3u)
+#define FDCAN_TXFQS_QF          (1u << 21)
+#define FDCAN_TXBC_TFQM         (1u << 24) /* queue (id order) instead of FIFO */
 
 /* Message RAM: fixed layout per instance (RM0440 44.3.3), words from 0x4000A400. */
 #define FDCAN1_SRAM_ADDR     0x4000A400u

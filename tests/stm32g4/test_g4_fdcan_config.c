@@ -236,6 +236,25 @@ static void rx_elements_decode_flags_and_long_dlc(void **state)
     assert_int_equal(g.data[0], 0); /* a remote frame carries no data */
 }
 
+static void rx_time_is_the_end_of_the_frame(void **state)
+{
+    (void)state;
+    proto_frame_t f = {0x081u, 8, 0, {0}};
+    /* Start of frame 500 bit times ago at 1 Mbit/s; the frame is 44 + 64 = 108 bits long. */
+    assert_int_equal(fdcan_rx_time_us(10000u, 1500u, 1000u, 1000000u, &f), 10000u - 392u);
+    /* Across the counter's wrap. */
+    assert_int_equal(fdcan_rx_time_us(10000u, 100u, 65136u, 1000000u, &f), 10000u - 392u);
+    /* 500 kbit/s: two microseconds per bit. */
+    assert_int_equal(fdcan_rx_time_us(10000u, 1500u, 1000u, 500000u, &f), 10000u - 784u);
+    /* Extended id, no data: 64 bits. */
+    proto_frame_t x = {0x1234567u, 0, PROTO_FRAME_EXT, {0}};
+    assert_int_equal(fdcan_rx_time_us(10000u, 164u, 0u, 1000000u, &x), 10000u - 100u);
+    /* Still on the wire by the counter (stamp older than it can be): never in the future. */
+    assert_int_equal(fdcan_rx_time_us(10000u, 50u, 0u, 1000000u, &f), 10000u);
+    assert_int_equal(fdcan_rx_time_us(10000u, 1500u, 1000u, 0u, &f), 10000u);
+    assert_int_equal(fdcan_rx_time_us(100u, 60000u, 0u, 1000000u, &f), 0u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -251,6 +270,7 @@ int main(void)
         cmocka_unit_test(tx_elements_refuse_what_cannot_be_sent),
         cmocka_unit_test(rx_elements_decode_round_trip),
         cmocka_unit_test(rx_elements_decode_flags_and_long_dlc),
+        cmocka_unit_test(rx_time_is_the_end_of_the_frame),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

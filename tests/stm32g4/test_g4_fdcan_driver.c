@@ -97,7 +97,7 @@ static void rx_push(const proto_frame_t *f)
 {
     assert_true(m.rxq_n < RXQ_MAX);
     assert_int_equal(fdcan_tx_element(f, m.rxq[m.rxq_n]), HAL_OK); /* same layout as RX */
-    m.rxq[m.rxq_n][1] |= 0x1234u;                                  /* a time stamp */
+    m.rxq[m.rxq_n][1] |= 0x1000u + 200u * m.rxq_n; /* start-of-frame stamps 200 bits apart */
     m.rxq_n++;
 }
 
@@ -243,12 +243,16 @@ static void rx_interrupt_drains_fifo_into_the_sink(void **state)
     proto_frame_t b = {0x12345u, 2, PROTO_FRAME_EXT, {0xAA, 0xBB, 0, 0, 0, 0, 0, 0}};
     rx_push(&a);
     rx_push(&b);
-    m.now_us = 777u;
+    m.now_us = 7777u;
+    FDCAN_TSCV = 0x1000u + 1000u; /* the first frame started 1000 bit times ago */
     FDCAN1_IT0_IRQHandler();
     assert_int_equal(got_n, 2);
     frame_equal(&got[0], &a);
     frame_equal(&got[1], &b);
-    assert_int_equal(got_t[0], 777u);
+    /* End of frame: 1000 - (44 + 64) bits ago for the first, 800 - (64 + 16) for the second. */
+    assert_int_equal(got_t[0], 7777u - 892u);
+    assert_int_equal(got_t[1], 7777u - 720u);
+    assert_int_equal(FDCAN_TSCC, FDCAN_TSCC_TSS_INTERNAL);
     (void)FDCAN_RXF0S; /* let the model see the last acknowledgement */
     assert_int_equal(m.acks, 2);
     assert_int_equal(m.rxq_n, 0);

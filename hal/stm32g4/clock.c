@@ -71,42 +71,75 @@ bool g4_clock_init(void)
     return LEG_G4_HSE_HZ == 0u || hse_ok;
 }
 
-/* ---- SysTick: 1 kHz, microseconds in between from its counter ---- */
+/* ---- SysTick: one interrupt per control tick, microseconds in between from its counter ---- */
 
-#define SYSTICK_RELOAD (G4_SYSCLK_HZ / 1000u - 1u)
+#define SYSTICK_PER_US (G4_SYSCLK_HZ / 1000000u)
 
-static volatile uint32_t g4_ms;
+static volatile uint64_t g4_base_us; /* time at the last period change */
+static volatile uint32_t g4_periods; /* SysTick wraps since then */
+static volatile uint32_t g4_period_us = 1000u;
 static volatile bool g4_tick_flag;
 
 void G4_SYSTICK_HANDLER(void);
 void G4_SYSTICK_HANDLER(void)
 {
-    (void)SYST_CSR; /* clears COUNTFLAG, see g4_time_us */
-    g4_ms = g4_ms + 1u;
+    (void)SYST_CSR; /* clears COUNTFLAG, see time_locked */
+    g4_periods = g4_periods + 1u;
     g4_tick_flag = true;
 }
 
 void g4_systick_init(void)
 {
-    SYST_RVR = SYSTICK_RELOAD;
+    g4_base_us = 0u;
+    g4_periods = 0u;
+    g4_period_us = 1000u;
+    SYST_RVR = SYSTICK_PER_US * 1000u - 1u;
     SYST_CVR = 0u;
     SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
 }
 
-uint64_t g4_time_us(void)
+/* The time, with interrupts masked by the caller: a wrap the handler has not counted yet
+ * shows as COUNTFLAG (reading CSR clears it; the pending handler still counts the wrap). */
+static uint64_t time_locked(void)
 {
-    /* With interrupts masked, a wrap not yet counted by the handler shows as COUNTFLAG. */
-    uint32_t primask;
-    G4_IRQ_SAVE(primask);
-    uint32_t ms = g4_ms;
+    uint32_t periods = g4_periods;
     uint32_t count = SYST_CVR;
     if ((SYST_CSR & (1u << 16)) != 0u) {
-        ms++;
+        periods++;
         count = SYST_CVR;
     }
+    uint32_t reload = SYST_RVR;
+    uint32_t elapsed = count <= reload ? reload - count : 0u;
+    return g4_base_us + (uint64_t)periods * g4_period_us + elapsed / SYSTICK_PER_US;
+}
+
+uint64_t g4_time_us(void)
+{
+    uint32_t primask;
+    G4_IRQ_SAVE(primask);
+    uint64_t t = time_locked();
     G4_IRQ_RESTORE(primask);
-    uint32_t elapsed = SYSTICK_RELOAD - count;
-    return (uint64_t)ms * 1000u + elapsed / (G4_SYSCLK_HZ / 1000000u);
+    return t;
+}
+
+int g4_systick_set_period(uint32_t period_us)
+{
+    if (period_us < 100u || period_us > 20000u) {
+        return HAL_EINVAL;
+    }
+    uint32_t primask;
+    G4_IRQ_SAVE(primask);
+    if (period_us != g4_period_us) {
+        /* Fold the time so far into the base and start the counter over: monotonic. */
+        uint64_t now = time_locked();
+        g4_base_us = now;
+        g4_periods = 0u;
+        g4_period_us = period_us;
+        SYST_RVR = SYSTICK_PER_US * period_us - 1u;
+        SYST_CVR = 0u; /* reloads from the new value; clears COUNTFLAG */
+    }
+    G4_IRQ_RESTORE(primask);
+    return HAL_OK;
 }
 
 void g4_wait_tick(void)

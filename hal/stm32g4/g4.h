@@ -21,11 +21,14 @@
  * then runs from the HSI, whose +-1 % is too coarse for CAN at 1 Mbit/s: reported). */
 bool g4_clock_init(void);
 
-/* SysTick at 1 kHz; tick_pending is set by its interrupt. */
+/* SysTick at 1 kHz; each of its interrupts is one control tick (see g4_wait_tick). */
 void g4_systick_init(void);
+/* Changes the tick period (100 us .. 20 ms, the node's range): HAL_EINVAL outside it. Time
+ * stays monotonic across the change. */
+int g4_systick_set_period(uint32_t period_us);
 /* Microseconds since g4_systick_init (any context; monotonic). */
 uint64_t g4_time_us(void);
-/* Sleeps (WFI) until the next SysTick millisecond unless one is already pending; returns
+/* Sleeps (WFI) until the next SysTick tick unless one is already pending; returns
  * with the flag cleared. Interrupts are masked around the check, so a tick arriving between
  * the check and the WFI still wakes it. */
 void g4_wait_tick(void);

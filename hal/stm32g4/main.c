@@ -67,18 +67,15 @@ int main(void)
     }
     g4_can_set_state_callback(state_to_node, &g4_node);
     g4_can_set_rx_sink(rx_to_node, &g4_node);
-    uint64_t next = g4_time_us();
     for (;;) {
+        /* One SysTick interrupt per node tick; the period follows the node's (a RESET can
+         * change it). A tick that runs late is not made up with a burst: the node uses the
+         * real elapsed time. */
+        (void)g4_systick_set_period(node_tick_period_us(&g4_node));
         g4_wait_tick();
         uint64_t now = g4_time_us();
         g4_can_poll(now);
-        if (now >= next) {
-            node_tick(&g4_node, now);
-            next += node_tick_period_us(&g4_node);
-            if (next < now) {
-                next = now; /* an overrun: never try to catch up with a burst of ticks */
-            }
-        }
+        node_tick(&g4_node, now);
     }
 #else
     hal_rx_ring_init(&g4_ring);

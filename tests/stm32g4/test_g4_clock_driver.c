@@ -128,6 +128,27 @@ static void systick_counts_microseconds(void **state)
     assert_int_equal(g4_time_us() - t0, 2010u);
 }
 
+static void tick_period_follows_the_node_and_time_stays_monotonic(void **state)
+{
+    (void)state;
+    g4_systick_init();
+    SYST_CVR = 169999u - 170u * 600u; /* 600 us into the first tick */
+    SYST_CSR = SYST_CSR_ENABLE;
+    assert_int_equal(g4_time_us(), 600u);
+    assert_int_equal(g4_systick_set_period(500u), HAL_OK);
+    assert_int_equal(SYST_RVR + 1u, 85000u); /* 2 kHz */
+    SYST_CVR = 84999u;                       /* the hardware reloads */
+    assert_int_equal(g4_time_us(), 600u);
+    G4_SYSTICK_HANDLER();
+    SYST_CVR = 84999u - 170u * 100u;
+    assert_int_equal(g4_time_us(), 600u + 500u + 100u);
+    assert_int_equal(g4_systick_set_period(500u), HAL_OK); /* same period: nothing moves */
+    assert_int_equal(g4_time_us(), 1200u);
+    assert_int_equal(g4_systick_set_period(50u), HAL_EINVAL);
+    assert_int_equal(g4_systick_set_period(30000u), HAL_EINVAL);
+    assert_int_equal(SYST_RVR + 1u, 85000u);
+}
+
 static void watchdog_timeouts(void **state)
 {
     (void)state;
@@ -164,6 +185,7 @@ int main(void)
         T(pll_to_170_mhz_from_a_24_mhz_crystal),
         T(missing_crystal_falls_back_to_hsi_and_says_so),
         T(systick_counts_microseconds),
+        T(tick_period_follows_the_node_and_time_stays_monotonic),
         T(watchdog_timeouts),
         T(watchdog_reset_cause),
     };

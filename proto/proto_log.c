@@ -84,6 +84,64 @@ static bool is_ctrl(char c)
     return u < 0x20u || u >= 0x7Fu;
 }
 
+/* Eight ASCII digits at once (SWAR), for the timestamps every line starts with. The word is
+ * loaded little-endian, so the first digit is the lowest byte. */
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#define LOG_SWAR 1
+static uint64_t load8(const char *p)
+{
+    uint64_t w;
+    memcpy(&w, p, sizeof w);
+    return w;
+}
+
+/* true when all eight bytes are '0'..'9': high nibble 3, and low nibble + 6 stays below 16 */
+static bool all_digits8(uint64_t w)
+{
+    const uint64_t hi = 0xF0F0F0F0F0F0F0F0u;
+    const uint64_t three = 0x3030303030303030u;
+    return (w & hi) == three && ((w + 0x0606060606060606u) & hi) == three;
+}
+
+/* The value of eight digits: pairs, then quads, then the whole (no lane ever carries). */
+static uint32_t value8(uint64_t w)
+{
+    w -= 0x3030303030303030u;
+    w = (w * 10u + (w >> 8)) & 0x00FF00FF00FF00FFu;   /* 2-digit lanes in bytes 0, 2, 4, 6 */
+    w = (w * 100u + (w >> 16)) & 0x0000FFFF0000FFFFu; /* 4-digit lanes in bits 0 and 32 */
+    return (uint32_t)((w & 0xFFFFu) * 10000u + (w >> 32));
+}
+
+/* One flag bit (0x80) per byte of w that is zero. Exact for the lowest such byte; above it
+ * a borrow may flag more, which only the first one matters for. */
+static uint64_t zero_bytes(uint64_t w)
+{
+    return (w - 0x0101010101010101u) & ~w & 0x8080808080808080u;
+}
+
+/* Length of an interface name that ends within these eight bytes (1..7 printable characters
+ * before a space), or 0 when that is not the case and the byte loop must decide. */
+static size_t name_len8(uint64_t w)
+{
+    uint64_t sp = zero_bytes(w ^ 0x2020202020202020u);
+    if (sp == 0u) {
+        return 0;
+    }
+    size_t len = (size_t)__builtin_ctzll(sp) / 8u;
+    if (len == 0u) {
+        return 0;
+    }
+    uint64_t keep = ~(uint64_t)0 >> (64u - 8u * len);
+    /* below 0x21, 0x7F, or 0x80 and above: not a name character */
+    uint64_t low = (w - 0x2121212121212121u) & ~w & 0x8080808080808080u;
+    uint64_t del = zero_bytes(w ^ 0x7F7F7F7F7F7F7F7Fu);
+    uint64_t high = w & 0x8080808080808080u;
+    return ((low | del | high) & keep) == 0u ? len : 0u;
+}
+#else
+#define LOG_SWAR 0
+#endif
+
 static bool is_digit(char c)
 {
     return (unsigned char)(c - '0') <= 9u;
@@ -235,6 +293,12 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
     i++;
     size_t start = i;
     uint64_t sec = 0;
+#if LOG_SWAR
+    if (i + 8u <= n && all_digits8(load8(s + i))) {
+        sec = value8(load8(s + i));
+        i += 8u;
+    }
+#endif
     while (i < n && is_digit(s[i])) {
         uint64_t d = (uint64_t)(s[i] - '0');
         /* 19 digits always fit in 64 bits; only a 20th can overflow */
@@ -256,6 +320,16 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
     i++;
     start = i;
     uint32_t frac = 0;
+#if LOG_SWAR
+    /* the usual 6 decimals: shifted up two bytes under two '0's they read as 8 digits */
+    if (i + 8u <= n && s[i + 6u] == ')') {
+        uint64_t w = (load8(s + i) << 16) | 0x3030u;
+        if (all_digits8(w)) {
+            frac = value8(w);
+            i += 6u;
+        }
+    }
+#endif
     while (i < n && is_digit(s[i]) && i - start < 9u) {
         frac = frac * 10u + (uint32_t)(s[i] - '0');
         i++;
@@ -281,6 +355,12 @@ static proto_log_status_t parse_line(const char *s, size_t n, proto_log_frame_t 
     }
     i++;
     start = i;
+#if LOG_SWAR
+    if (i + 8u <= n) {
+        size_t len = name_len8(load8(s + i));
+        i += len; /* a short printable name and its space found at once, or 0: the loop */
+    }
+#endif
     while (i < n && s[i] != ' ') {
         if (i - start >= PROTO_LOG_IFNAME - 1u || is_ctrl(s[i])) {
             *col = i + 1u;

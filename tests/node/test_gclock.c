@@ -148,7 +148,8 @@ static void tracks_clock_drift(void **state)
         setup();
         uint16_t seq = 0;
         float worst = 0.0f;
-        unsigned n = 6000u / LEG_TEST_SCALE + 3000u;
+        /* Not scaled for slow targets: the trim needs ~90 s of samples to converge. */
+        unsigned n = 9000u;
         for (unsigned i = 0; i < n; i++) {
             double t_master = (double)i * 0.01;
             double phase = 2.0 * t_master;

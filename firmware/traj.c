@@ -210,10 +210,11 @@ static void traj_transfer_point(traj_leg_t *st, const traj_leg_config_t *cfg, fl
         st->foot[i] = h00 * st->lift[i] + h10 * transfer_s * st->lift_vel[i] + h01 * p1[i] +
                       h11 * transfer_s * v1[i];
     }
-    float z1 = -st->height;
+    /* Height above the ground as it is now, not as it was at lift-off: while the body height
+     * ramps the ground moves in the body frame, and the foot must meet it at rest. */
     float one_m = 1.0f - tau;
     float bump = 16.0f * t2 * one_m * one_m;
-    st->foot[2] = st->lift[2] + (z1 - st->lift[2]) * h01 + st->step_height * bump;
+    st->foot[2] = -st->height + st->step_height * bump;
 }
 
 traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const gait_timing_t *tm,

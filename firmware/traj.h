@@ -5,7 +5,9 @@
  * foot does not slip on the ground. Transfer: a cubic path in the body frame whose ground
  * velocity is zero at lift-off and touch-down (so the vertical velocity is zero there too), a
  * step-height bump, and a landing point chosen so that the next support stroke is centred on
- * the neutral foothold. The body height command is rate limited so feet never jump. A
+ * the neutral foothold. The body height command is rate limited so feet never jump; the ground
+ * is at z = -height at all times, and a transfer's height is measured from it, so a foot in the
+ * air during a height change lands on the ground as it is then, at rest relative to it. A
  * transfer entered late (start-up or a clock jump into its middle) is not rushed: the foot
  * stays down, moving with the ground, until the next support begins. */
 #ifndef TRAJ_H

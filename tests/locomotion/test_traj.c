@@ -307,6 +307,62 @@ static void stances_are_footholds(void **state)
                      TRAJ_ERR_CONFIG);
 }
 
+/* A body height command while a foot is in the air: the ground (z = -height, the height
+ * ramping at the configured rate) moves in the body frame, and the swinging foot must stay
+ * above it and land on it at rest relative to it. Once with the change commanded at
+ * lift-off, once shortly before touch-down so that the foot lands while the ground moves. */
+static void height_change_during_transfer_lands_on_the_ground(void **state)
+{
+    (void)state;
+    const traj_leg_config_t cfg = {{0.22f, 0.16f}, 0.5f}; /* the node's rate */
+    const gait_leg_t leg = {0.0f, 0.75f};
+    const float dt = 1e-3f;
+    const float period = 1.0f;
+    const float transfer_s = 0.25f;
+    const float change_at[] = {1.0f, 1.0f + transfer_s - 0.04f}; /* s */
+    double worst_below = 0.0;
+    double worst_touch = 0.0;
+    for (unsigned c = 0; c < 2u; c++) {
+        traj_cmd_t cmd = {0.30f, 0.0f, 0.0f, 0.30f, 0.05f};
+        traj_leg_t st;
+        assert_int_equal(traj_leg_init(&st, &cfg, &cmd), TRAJ_OK);
+        double ground_h = (double)0.30f; /* reference ramp, independent of the generator */
+        double rel_prev = 0.0;
+        gait_stage_t prev = GAIT_STAGE_SUPPORT;
+        unsigned touch_downs = 0u;
+        for (unsigned k = 1; k <= 2500u; k++) {
+            double t = k * (double)dt;
+            if (t >= (double)change_at[c] - 0.5 * (double)dt) {
+                cmd.body_height = 0.26f;
+                ground_h = fmax((double)0.26f, ground_h - (double)cfg.height_rate_max * (double)dt);
+            }
+            gait_timing_t tm;
+            gait_leg_timing(leg, (float)(t / period), &tm);
+            float foot[3];
+            assert_int_equal(traj_update(&st, &cfg, &tm, &cmd, period, dt, foot), TRAJ_OK);
+            double rel = (double)foot[2] + ground_h; /* height above the ground */
+            worst_below = fmax(worst_below, -rel);
+            if (tm.stage == GAIT_STAGE_SUPPORT && prev == GAIT_STAGE_TRANSFER) {
+                touch_downs++;
+                /* The last tick in the air was just above the ground, nearly at rest on it. */
+                worst_touch = fmax(worst_touch, fabs(rel_prev));
+                assert_true(fabs(rel) < 1e-4);
+            }
+            rel_prev = rel;
+            prev = tm.stage;
+        }
+        assert_true(touch_downs >= 2u);
+        assert_float_equal(ground_h, (double)0.26f, 1e-9);
+    }
+    print_message("traj: height change in transfer: deepest %.3g um below the ground, last "
+                  "tick in the air %.3g um above it\n",
+                  worst_below * 1e6, worst_touch * 1e6);
+    assert_true(worst_below < 1e-5); /* float rounding of the ramp; 5.7 mm when broken */
+    /* 16 (dt / transfer)^2 step_height at the last tick: at rest relative to the ground. */
+    assert_true(worst_touch < 1e-4);
+    assert_true(worst_touch < 20.0 * (double)(dt / transfer_s) * (double)(dt / transfer_s) * 0.05);
+}
+
 /* Entering a transfer late (start-up or a clock jump into its middle) does not rush the foot
  * to the landing point: it stays down for that step, and the next step is a normal one. */
 static void late_transfer_is_skipped_not_rushed(void **state)
@@ -423,6 +479,7 @@ int main(void)
         cmocka_unit_test(bad_input_is_refused),
         cmocka_unit_test(body_height_is_rate_limited),
         cmocka_unit_test(stances_are_footholds),
+        cmocka_unit_test(height_change_during_transfer_lands_on_the_ground),
         cmocka_unit_test(late_transfer_is_skipped_not_rushed),
         cmocka_unit_test(garbage_never_poisons_the_state),
     };

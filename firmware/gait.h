@@ -80,7 +80,7 @@ typedef struct {
     float duty;         /* (0, 1], support fraction of this step */
     float step_cycles;  /* duration of this step in gait cycles (1 in a steady gait) */
     gait_stage_t stage; /* derived from step_phase and duty */
-    float progress;     /* [0, 1) within the current stage */
+    float progress;     /* [0, 1) within the current stage; for duty 1 the step phase */
 } gait_timing_t;
 
 /* Fills *out with library gait `id` for a robot with `leg_count` legs. `waves` is used by

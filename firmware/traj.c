@@ -168,6 +168,7 @@ traj_status_t traj_leg_init(traj_leg_t *st, const traj_leg_config_t *cfg, const 
     st->foot[1] = cfg->neutral[1];
     st->foot[2] = -cmd->body_height;
     memcpy(st->lift, st->foot, sizeof st->lift);
+    memcpy(st->land, st->foot, sizeof st->land);
     st->stage = GAIT_STAGE_SUPPORT;
     st->started = true;
     return TRAJ_OK;
@@ -210,6 +211,9 @@ static void traj_transfer_point(traj_leg_t *st, const traj_leg_config_t *cfg, fl
         st->foot[i] = h00 * st->lift[i] + h10 * transfer_s * st->lift_vel[i] + h01 * p1[i] +
                       h11 * transfer_s * v1[i];
     }
+    st->land[0] = p1[0];
+    st->land[1] = p1[1];
+    st->land_left_s = (1.0f - tau) * transfer_s;
     /* Height above the ground as it is now, not as it was at lift-off: while the body height
      * ramps the ground moves in the body frame, and the foot must meet it at rest. */
     float one_m = 1.0f - tau;
@@ -260,11 +264,16 @@ traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const ga
     if (tm->stage == GAIT_STAGE_SUPPORT) {
         float xy[2] = {st->foot[0], st->foot[1]};
         if (st->stage == GAIT_STAGE_TRANSFER && !st->hold) {
-            /* Touched down since the last tick: on the landing point, carried along by the
-             * ground for the part of the support already elapsed. */
-            float p1[2] = {0.0f, 0.0f};
-            traj_landing_point(cfg, &st->cmd, support_s, p1);
-            traj_ground_flow(&st->cmd, tm->progress * support_s, p1, xy);
+            /* Touched down since the last tick: on the landing point the transfer aimed at,
+             * carried along by the ground for the part of the support already elapsed. A
+             * support without steps (duty 1, a transition into stand) has no progress that
+             * measures it: the rest of the transfer tells how long the foot has been down. */
+            float down_s = tm->progress * support_s;
+            if (!(tm->duty < 1.0f)) {
+                float left = dt_s - st->land_left_s;
+                down_s = (left > 0.0f) ? left : 0.0f;
+            }
+            traj_ground_flow(&st->cmd, down_s, st->land, xy);
         } else {
             traj_ground_flow(&st->cmd, dt_s, st->foot, xy);
         }

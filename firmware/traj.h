@@ -8,6 +8,9 @@
  * the neutral foothold. The body height command is rate limited so feet never jump; the ground
  * is at z = -height at all times, and a transfer's height is measured from it, so a foot in the
  * air during a height change lands on the ground as it is then, at rest relative to it. A
+ * touch-down puts the foot on the landing point the transfer aimed at, carried by the ground
+ * for the time it has been down (from the transfer's remainder when the support has no steps,
+ * duty 1, whose progress measures nothing), so the foot does not jump there. A
  * transfer entered late (start-up or a clock jump into its middle) is not rushed: the foot
  * stays down, moving with the ground, until the next support begins. */
 #ifndef TRAJ_H
@@ -46,11 +49,13 @@ typedef struct {
     float height_rate_max; /* m/s, body height change limit (> 0); e.g. 0.1 */
 } traj_leg_config_t;
 
-/* Per-leg state: about 60 bytes. */
+/* Per-leg state: about 70 bytes. */
 typedef struct {
     float foot[3];      /* current foot target, body frame */
     float lift[3];      /* foot at lift-off (start of the current transfer) */
     float lift_vel[2];  /* body-frame foot velocity at lift-off, m/s */
+    float land[2];      /* landing point the transfer aimed at in its last tick */
+    float land_left_s;  /* transfer time still to go after its last tick, s */
     float step_height;  /* latched at lift-off */
     float height;       /* rate-limited body height in use */
     bool hold;          /* this transfer was entered late (a clock jump): the foot stays down */

@@ -79,6 +79,7 @@ typedef struct {
     double worst_speed_ratio;
     double worst_transfer_margin; /* shortest transfer / its minimum */
     uint8_t worst_cycles;
+    double worst_touch_ratio; /* touch-down tick motion / the tick before or the ground's */
 } tr_stats_t;
 
 static float ring_distance(float a, float b)
@@ -88,7 +89,8 @@ static float ring_distance(float a, float b)
 }
 
 /* One transition a -> b from start phase phi0, all legs. */
-static void run_transition(const gait_t *a, const gait_t *b, float phi0, tr_stats_t *st)
+static void run_transition(const gait_t *a, const gait_t *b, float phi0, bool moving,
+                           tr_stats_t *st)
 {
     gait_transition_t plan;
     assert_int_equal(gait_transition_plan(a, b, phi0, &plan), GAIT_OK);
@@ -97,7 +99,7 @@ static void run_transition(const gait_t *a, const gait_t *b, float phi0, tr_stat
 
     int standing = (a->id == GAIT_STAND || b->id == GAIT_STAND);
     traj_cmd_t cmd = {0.30f, 0.05f, 0.30f, 0.30f, 0.05f};
-    if (standing) {
+    if (standing && !moving) {
         /* A standing robot is not commanded to move. */
         cmd.vx = 0.0f;
         cmd.vy = 0.0f;
@@ -144,6 +146,7 @@ static void run_transition(const gait_t *a, const gait_t *b, float phi0, tr_stat
     float prev_foot[GAIT_MAX_LEGS][3];
     gait_stage_t prev_stage[GAIT_MAX_LEGS];
     float lift_u[GAIT_MAX_LEGS];
+    double prev_dp[GAIT_MAX_LEGS] = {0.0};
     int tracking[GAIT_MAX_LEGS];
     for (int k = -pre; k <= post; k++) {
         float u = (float)k * du;
@@ -166,6 +169,16 @@ static void run_transition(const gait_t *a, const gait_t *b, float phi0, tr_stat
                                      (foot[2] - prev_foot[i][2]) * (foot[2] - prev_foot[i][2]));
                     double ratio = dp / ((double)bound * dt + 1e-9);
                     st->worst_speed_ratio = fmax(st->worst_speed_ratio, ratio);
+                    if (moving && prev_stage[i] == GAIT_STAGE_TRANSFER &&
+                        tm.stage == GAIT_STAGE_SUPPORT) {
+                        /* At rest on the moving ground at touch-down: the foot moves no more
+                         * than in the tick before or than the ground under it in a tick. */
+                        double gx = -(double)cmd.vx + (double)cmd.yaw_rate * (double)foot[1];
+                        double gy = -(double)cmd.vy - (double)cmd.yaw_rate * (double)foot[0];
+                        double ref = fmax(prev_dp[i], hypot(gx, gy) * (double)dt);
+                        st->worst_touch_ratio = fmax(st->worst_touch_ratio, dp / ref);
+                    }
+                    prev_dp[i] = dp;
                     if (ratio > 1.0 + 1e-3) {
                         fail_msg("%s -> %s at %g, leg %u, u %g: foot moved %g m in a tick, "
                                  "bound %g m",
@@ -217,7 +230,7 @@ static void run_transition(const gait_t *a, const gait_t *b, float phi0, tr_stat
 static void every_pair_every_phase(void **state)
 {
     (void)state;
-    tr_stats_t st = {0u, 0u, 0.0, 1e9, 0u};
+    tr_stats_t st = {0u, 0u, 0.0, 1e9, 0u, 0.0};
     for (size_t s = 0; s < sizeof sets / sizeof sets[0]; s++) {
         const gait_set_t *set = &sets[s];
         for (uint8_t ia = 0; ia < set->n; ia++) {
@@ -232,7 +245,7 @@ static void every_pair_every_phase(void **state)
                     continue; /* caterpillar/centipede need >= 4 legs */
                 }
                 for (unsigned p = 0; p < START_PHASES; p++) {
-                    run_transition(&a, &b, (float)p / (float)START_PHASES, &st);
+                    run_transition(&a, &b, (float)p / (float)START_PHASES, false, &st);
                 }
             }
         }
@@ -242,6 +255,37 @@ static void every_pair_every_phase(void **state)
                   (unsigned)st.runs, (unsigned)st.transfers, st.worst_speed_ratio,
                   st.worst_transfer_margin, (unsigned)st.worst_cycles);
     assert_true(st.runs >= 100u);
+}
+
+/* Into stand while the body velocity command is still non-zero (the stop command comes
+ * later, or never): each foot finishes its transfer and lands without a jump, although the
+ * stand gait's timing has no support progress to say how long the foot has been down. */
+static void into_stand_while_moving(void **state)
+{
+    (void)state;
+    tr_stats_t st = {0u, 0u, 0.0, 1e9, 0u, 0.0};
+    for (size_t s = 0; s < sizeof sets / sizeof sets[0]; s++) {
+        const gait_set_t *set = &sets[s];
+        gait_t b;
+        assert_int_equal(gait_lookup(GAIT_STAND, set->legs, 0, &b), GAIT_OK);
+        for (uint8_t ia = 0; ia < set->n; ia++) {
+            gait_t a;
+            if (set->g[ia].id == GAIT_STAND ||
+                gait_lookup(set->g[ia].id, set->legs, set->g[ia].waves, &a) != GAIT_OK) {
+                continue;
+            }
+            for (unsigned p = 0; p < START_PHASES; p++) {
+                run_transition(&a, &b, (float)p / (float)START_PHASES, true, &st);
+            }
+        }
+    }
+    print_message("into stand while moving: %u runs, %u transfers, peak foot speed / bound %.3f, "
+                  "touch-down tick motion / the tick before or the ground's %.3f\n",
+                  (unsigned)st.runs, (unsigned)st.transfers, st.worst_speed_ratio,
+                  st.worst_touch_ratio);
+    assert_true(st.runs >= 20u);
+    assert_true(st.worst_speed_ratio <= 1.0 + 1e-3);
+    assert_true(st.worst_touch_ratio > 0.0 && st.worst_touch_ratio < 1.1);
 }
 
 static void plan_errors(void **state)
@@ -281,6 +325,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(plan_errors),
         cmocka_unit_test(every_pair_every_phase),
+        cmocka_unit_test(into_stand_while_moving),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

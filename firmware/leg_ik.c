@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "legmath.h"
 
@@ -80,6 +81,7 @@ void leg_geom_default(leg_geom_t *g)
     g->q_min[2] = 0.0f;
     g->q_max[2] = 2.8f;
     g->knee_dir = LEG_KNEE_FORWARD;
+    (void)leg_geom_seal(g);
 }
 
 leg_ik_status_t leg_geom_check(const leg_geom_t *g)
@@ -107,6 +109,55 @@ leg_ik_status_t leg_geom_check(const leg_geom_t *g)
     return LEG_IK_OK;
 }
 
+/* One FNV-1a step on a float's bits: xor, then multiply by an odd number, a bijection of the
+ * running value, so changing any one word always changes the final fingerprint. */
+static inline uint32_t leg_mix(uint32_t h, const float *f)
+{
+    uint32_t w;
+    memcpy(&w, f, sizeof w);
+    return (h ^ w) * 16777619u;
+}
+
+/* Fingerprint of every geometry field, written out (no copy, no loop: it runs every solve).
+ * Never 0, which marks "not sealed". */
+static uint32_t leg_geom_fingerprint(const leg_geom_t *g)
+{
+    uint32_t h = 2166136261u;
+    for (int i = 0; i < 3; i++) {
+        h = leg_mix(h, &g->hip[i]);
+        h = leg_mix(h, &g->q_min[i]);
+        h = leg_mix(h, &g->q_max[i]);
+    }
+    h = leg_mix(h, &g->abd_offset);
+    h = leg_mix(h, &g->thigh);
+    h = leg_mix(h, &g->calf);
+    h = (h ^ (uint32_t)(int32_t)g->knee_dir) * 16777619u;
+    return (h != 0u) ? h : 1u;
+}
+
+leg_ik_status_t leg_geom_seal(leg_geom_t *g)
+{
+    if (g == NULL) {
+        return LEG_IK_INVALID_INPUT;
+    }
+    leg_ik_status_t st = leg_geom_check(g);
+    g->seal = (st == LEG_IK_OK) ? leg_geom_fingerprint(g) : 0u;
+    return st;
+}
+
+/* What the solver and FK use: the fingerprint when the geometry was sealed (cheaper than the
+ * range checks), else the full check. */
+static bool leg_geom_usable(const leg_geom_t *g)
+{
+    if (g == NULL) {
+        return false;
+    }
+    if (g->seal != 0u && g->seal == leg_geom_fingerprint(g)) {
+        return true;
+    }
+    return leg_geom_check(g) == LEG_IK_OK;
+}
+
 /* Clamps q into the limits; true when any joint moved. */
 static bool leg_clamp_joints(const leg_geom_t *g, float q[3])
 {
@@ -132,7 +183,7 @@ static leg_ik_status_t leg_safe_pose(const leg_geom_t *g, float q_out[3])
     q_out[0] = 0.0f;
     q_out[1] = 0.0f;
     q_out[2] = 0.0f;
-    if (leg_geom_check(g) == LEG_IK_OK) {
+    if (leg_geom_usable(g)) {
         (void)leg_clamp_joints(g, q_out);
     }
     return LEG_IK_INVALID_INPUT;
@@ -253,7 +304,7 @@ leg_ik_status_t leg_ik_solve(const leg_geom_t *g, const float foot_body[3], floa
     if (q_out == NULL) {
         return LEG_IK_INVALID_INPUT;
     }
-    if (foot_body == NULL || leg_geom_check(g) != LEG_IK_OK) {
+    if (foot_body == NULL || !leg_geom_usable(g)) {
         return leg_safe_pose(g, q_out);
     }
     float p[3];
@@ -346,7 +397,7 @@ static leg_ik_status_t leg_fk_common(const leg_geom_t *g, const float q[3], floa
     if (out == NULL) {
         return LEG_IK_INVALID_INPUT;
     }
-    if (leg_geom_check(g) != LEG_IK_OK) {
+    if (!leg_geom_usable(g)) {
         out[0] = 0.0f;
         out[1] = 0.0f;
         out[2] = 0.0f;

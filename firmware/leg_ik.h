@@ -40,15 +40,24 @@ typedef struct {
     float q_min[3];   /* joint lower limits, rad, in [-pi, pi] */
     float q_max[3];   /* joint upper limits, rad, q_min <= q_max */
     leg_knee_dir_t knee_dir;
+    uint32_t seal; /* written by leg_geom_seal(): a fingerprint of the fields above when they
+                      passed leg_geom_check(); 0, or stale because a field changed since, means
+                      "not checked", and the solver then checks the geometry itself */
 } leg_geom_t;
 
 /* A usable default: hip at the origin, thigh and calf 0.2 m, no offset, knee forward, hip Z
- * +-0.8 rad, hip X +-2.0 rad, knee 0..2.8 rad. */
+ * +-0.8 rad, hip X +-2.0 rad, knee 0..2.8 rad; sealed. */
 void leg_geom_default(leg_geom_t *g);
 
 /* LEG_IK_OK when g is usable (finite, thigh and calf > 0 and <= 10 m, |abd_offset| <= 10 m,
  * limits ordered and within [-pi, pi], knee_dir +-1), else LEG_IK_INVALID_INPUT. */
 leg_ik_status_t leg_geom_check(const leg_geom_t *g);
+
+/* leg_geom_check() once, when the geometry is set: on success records the fingerprint in
+ * g->seal so leg_ik_solve(), leg_fk() and leg_fk_knee() skip the full check while the fields
+ * stay as they were (any change of a single field is always detected, and the check then runs
+ * again); on failure clears the seal. Returns the leg_geom_check() result. */
+leg_ik_status_t leg_geom_seal(leg_geom_t *g);
 
 /* Solves the joint angles that put the foot at foot_body (body frame, m). Always writes a
  * finite q_out within the joint limits. Unreachable goals are moved along the ray from the hip

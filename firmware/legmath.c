@@ -2,11 +2,6 @@
 
 #include <math.h>
 
-bool lm_is_finite(float x)
-{
-    return isfinite(x) != 0;
-}
-
 float lm_wrap01(float x)
 {
     if (!lm_is_finite(x)) {

@@ -2,10 +2,14 @@
 #ifndef LEGMATH_H
 #define LEGMATH_H
 
+#include <math.h>
 #include <stdbool.h>
 
-/* True when x is neither NaN nor +-Inf. */
-bool lm_is_finite(float x);
+/* True when x is neither NaN nor +-Inf. Inline: it sits in every input check of the tick. */
+static inline bool lm_is_finite(float x)
+{
+    return isfinite(x) != 0;
+}
 
 /* Wraps x into [0, 1); a non-finite x gives 0 (callers check finiteness first). */
 float lm_wrap01(float x);

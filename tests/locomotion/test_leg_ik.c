@@ -449,6 +449,96 @@ static void bad_geometry_is_refused(void **state)
     assert_int_equal(leg_fk(&g, qo, f), LEG_IK_JOINT_LIMIT);
 }
 
+/* The geometry is checked once, when it is sealed; a sealed geometry solves exactly like an
+ * unsealed one, and one whose fields changed after sealing (to anything invalid) is checked
+ * again and refused, so the solver is as safe as before. */
+static void sealed_geometry_is_checked_once_and_stays_safe(void **state)
+{
+    (void)state;
+    leg_geom_t g;
+    leg_geom_default(&g);
+    assert_int_not_equal(g.seal, 0u);
+    g.abd_offset = 0.03f;
+    g.hip[1] = 0.1f;
+    assert_int_equal(leg_geom_seal(&g), LEG_IK_OK);
+    leg_geom_t plain = g;
+    plain.seal = 0u;
+    uint32_t same = 0u;
+    for (int i = 0; i < 21 * 11 * 7; i++) {
+        float foot[3] = {(float)(i % 21) * 0.02f - 0.2f, (float)(i % 11) * 0.02f - 0.0f,
+                         -0.05f - (float)(i % 7) * 0.06f};
+        float qa[3];
+        float qb[3];
+        leg_ik_status_t sa = leg_ik_solve(&g, foot, qa);
+        leg_ik_status_t sb = leg_ik_solve(&plain, foot, qb);
+        assert_int_equal(sa, sb);
+        assert_memory_equal(qa, qb, sizeof qa);
+        float fa[3];
+        float fb[3];
+        assert_int_equal(leg_fk(&g, qa, fa), leg_fk(&plain, qb, fb));
+        assert_memory_equal(fa, fb, sizeof fa);
+        same++;
+    }
+    assert_int_equal(same, 21u * 11u * 7u);
+
+    /* Every kind of bad field written after sealing: refused, safe pose, finite output. */
+    const float foot[3] = {0.0f, 0.1f, -0.3f};
+    for (int k = 0; k < 9; k++) {
+        leg_geom_t b = g;
+        switch (k) {
+        case 0:
+            b.thigh = NAN;
+            break;
+        case 1:
+            b.calf = -0.1f;
+            break;
+        case 2:
+            b.hip[2] = INFINITY;
+            break;
+        case 3:
+            b.abd_offset = 11.0f;
+            break;
+        case 4:
+            b.q_min[1] = 1.0f;
+            b.q_max[1] = 0.5f;
+            break;
+        case 5:
+            b.q_max[0] = 4.0f;
+            break;
+        case 6:
+            b.knee_dir = (leg_knee_dir_t)0;
+            break;
+        case 7:
+            b.thigh = 20.0f;
+            break;
+        default:
+            b.q_min[2] = NAN;
+            break;
+        }
+        assert_int_equal(b.seal, g.seal); /* stale: the fields changed behind its back */
+        float q[3] = {1.0f, 1.0f, 1.0f};
+        assert_int_equal(leg_ik_solve(&b, foot, q), LEG_IK_INVALID_INPUT);
+        assert_true(isfinite(q[0]) && isfinite(q[1]) && isfinite(q[2]));
+        float f[3];
+        assert_int_equal(leg_fk(&b, q, f), LEG_IK_INVALID_INPUT);
+        assert_int_equal(leg_fk_knee(&b, q, f), LEG_IK_INVALID_INPUT);
+        /* Sealing it fails and leaves it unsealed. */
+        assert_int_equal(leg_geom_seal(&b), LEG_IK_INVALID_INPUT);
+        assert_int_equal(b.seal, 0u);
+        assert_int_equal(leg_ik_solve(&b, foot, q), LEG_IK_INVALID_INPUT);
+    }
+    assert_int_equal(leg_geom_seal(NULL), LEG_IK_INVALID_INPUT);
+    /* A valid change after sealing is still solved with the new fields. */
+    leg_geom_t m = g;
+    m.thigh = 0.25f;
+    leg_geom_t m_plain = m;
+    m_plain.seal = 0u;
+    float qm[3];
+    float qp[3];
+    assert_int_equal(leg_ik_solve(&m, foot, qm), leg_ik_solve(&m_plain, foot, qp));
+    assert_memory_equal(qm, qp, sizeof qm);
+}
+
 int main(int argc, char **argv)
 {
     (void)argc;
@@ -468,6 +558,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(signs_follow_kinematics_md),
         cmocka_unit_test(each_failure_case_has_its_status),
         cmocka_unit_test(bad_geometry_is_refused),
+        cmocka_unit_test(sealed_geometry_is_checked_once_and_stays_safe),
         cmocka_unit_test(property_ik_million),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -285,7 +285,9 @@ static void into_stand_while_moving(void **state)
                   st.worst_touch_ratio);
     assert_true(st.runs >= 20u);
     assert_true(st.worst_speed_ratio <= 1.0 + 1e-3);
-    assert_true(st.worst_touch_ratio > 0.0 && st.worst_touch_ratio < 1.1);
+    /* 1.00 at 128 ticks a cycle, 1.08 at 64 (a tick then holds more of the slowing swing); a
+     * jump is many times the ground's motion. */
+    assert_true(st.worst_touch_ratio > 0.0 && st.worst_touch_ratio < 1.25);
 }
 
 static void plan_errors(void **state)

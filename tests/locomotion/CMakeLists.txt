@@ -5,11 +5,3 @@ leg_add_test(test_leg_ik TARGET LABELS unit property SOURCES test_leg_ik.c LIBS 
 leg_add_test(test_traj TARGET LABELS unit property SOURCES test_traj.c LIBS legfw)
 leg_add_test(test_gait_transition TARGET LABELS property SOURCES test_gait_transition.c
              LIBS legfw TIMEOUT 600)
-# The simulator's check of the body height fix (tests/sim/test_sim_height.c): whole robots in
-# legsim change body height while walking.
-if(TARGET legsimcore)
-  leg_add_test(test_sim_height LABELS property
-               SOURCES ${PROJECT_SOURCE_DIR}/tests/sim/test_sim_height.c
-                       ${PROJECT_SOURCE_DIR}/tests/sim/sim_test_util.c
-               LIBS legsimcore TIMEOUT 300)
-endif()

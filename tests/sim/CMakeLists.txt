@@ -10,6 +10,9 @@ endif()
 if(TARGET legsimcore AND TARGET legreplaycore)
   leg_add_test(test_sim_gaits LABELS property SOURCES test_sim_gaits.c sim_test_util.c
                LIBS legsimcore TIMEOUT 600)
+  # Whole robots change body height while walking: no foot below the moving ground.
+  leg_add_test(test_sim_height LABELS property SOURCES test_sim_height.c sim_test_util.c
+               LIBS legsimcore TIMEOUT 300)
   leg_add_test(test_sim_replay LABELS replay SOURCES test_sim_replay.c sim_test_util.c
                LIBS legsimcore legreplaycore TIMEOUT 600)
   leg_add_test(bench_sim_replay LABELS bench SOURCES bench_sim_replay.c sim_test_util.c

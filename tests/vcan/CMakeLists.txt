@@ -1,0 +1,31 @@
+# Integration tests on a real vcan bus (label vcan): legnode processes, gaitmaster, legctl
+# and can-utils. run-vcan runs the scripts t-*.sh directly where this kernel has vcan, else
+# inside a small VM with Debian's kernel (one boot for the suite). The boot is the fixture
+# "vcan" (test vcan.suite: fails with a clear message when the VM cannot start or gives no
+# exit marker); each script is one test that shows that script's log and status.
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+
+set(results ${CMAKE_CURRENT_BINARY_DIR}/results)
+set(runner ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan)
+set(bins "")
+foreach(tool legnode gaitmaster legctl vcancheck)
+  if(TARGET ${tool})
+    list(APPEND bins --bin $<TARGET_FILE:${tool}>)
+  endif()
+endforeach()
+
+add_test(NAME vcan.suite
+         COMMAND ${runner} --mode auto --results ${results}
+                 --cache ${CMAKE_CURRENT_BINARY_DIR}/vm ${bins} --timeout 840)
+set_tests_properties(vcan.suite PROPERTIES LABELS vcan FIXTURES_SETUP vcan TIMEOUT 900)
+
+file(GLOB scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/t-*.sh)
+list(SORT scripts)
+foreach(script IN LISTS scripts)
+  get_filename_component(name ${script} NAME_WE)
+  string(REGEX REPLACE "^t-" "" name ${name})
+  add_test(NAME vcan.${name} COMMAND ${runner} --show ${name} --results ${results})
+  set_tests_properties(vcan.${name} PROPERTIES LABELS vcan FIXTURES_REQUIRED vcan TIMEOUT 30)
+endforeach()

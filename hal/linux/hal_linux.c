@@ -1,0 +1,558 @@
+/* SocketCAN implementation of the HAL (see hal_linux.h). */
+#include "hal_linux.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <libsocketcan.h>
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/netlink.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/time.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "legproto.h"
+
+#define ERASED 0xFFu
+
+uint64_t hal_linux_now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+static uint64_t realtime_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+static void set_state(hal_linux_t *p, hal_can_state_t st, hal_can_counters_t cnt)
+{
+    bool changed = st != p->state;
+    p->state = st;
+    p->cnt = cnt;
+    if (changed && p->state_cb != NULL) {
+        p->state_cb(p->state_cb_user, st, cnt);
+    }
+}
+
+/* ---- parameter store: image in RAM, file replaced atomically on every change ---------- */
+
+static int store_persist(hal_linux_t *p)
+{
+    char tmp[sizeof p->store_path + 8];
+    int n = snprintf(tmp, sizeof tmp, "%s.tmp", p->store_path);
+    if (n < 0 || (size_t)n >= sizeof tmp) {
+        return HAL_EINVAL;
+    }
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return HAL_EIO;
+    }
+    size_t done = 0;
+    while (done < sizeof p->store) {
+        ssize_t w = write(fd, p->store + done, sizeof p->store - done);
+        if (w < 0 && errno == EINTR) {
+            continue;
+        }
+        if (w <= 0) {
+            close(fd);
+            unlink(tmp);
+            return HAL_EIO;
+        }
+        done += (size_t)w;
+    }
+    /* The data must be on disk before the rename makes it the store: a crash then leaves
+     * either the old file or the new one, never a torn one. */
+    if (fsync(fd) != 0 || close(fd) != 0) {
+        unlink(tmp);
+        return HAL_EIO;
+    }
+    if (rename(tmp, p->store_path) != 0) {
+        unlink(tmp);
+        return HAL_EIO;
+    }
+    /* And the rename itself must reach the disk: fsync the folder. */
+    char dir[sizeof p->store_path];
+    snprintf(dir, sizeof dir, "%s", p->store_path);
+    char *slash = strrchr(dir, '/');
+    if (slash == NULL) {
+        snprintf(dir, sizeof dir, ".");
+    } else if (slash == dir) {
+        dir[1] = '\0';
+    } else {
+        *slash = '\0';
+    }
+    int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+        (void)fsync(dfd);
+        close(dfd);
+    }
+    p->store_writes++;
+    return HAL_OK;
+}
+
+static int store_load(hal_linux_t *p, char *err, size_t errlen)
+{
+    memset(p->store, ERASED, sizeof p->store);
+    int fd = open(p->store_path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        if (errno == ENOENT) {
+            return HAL_OK; /* a new store reads as erased flash */
+        }
+        snprintf(err, errlen, "%s: %s", p->store_path, strerror(errno));
+        return HAL_EINVAL;
+    }
+    size_t done = 0;
+    while (done < sizeof p->store) {
+        ssize_t r = read(fd, p->store + done, sizeof p->store - done);
+        if (r < 0 && errno == EINTR) {
+            continue;
+        }
+        if (r < 0) {
+            snprintf(err, errlen, "%s: %s", p->store_path, strerror(errno));
+            close(fd);
+            return HAL_EINVAL;
+        }
+        if (r == 0) {
+            break; /* a short file: the rest reads as erased, the node's CRC decides */
+        }
+        done += (size_t)r;
+    }
+    close(fd);
+    return HAL_OK;
+}
+
+static size_t op_store_size(void *ctx)
+{
+    const hal_linux_t *p = ctx;
+    return p->has_store ? sizeof p->store : 0u;
+}
+
+static int op_store_read(void *ctx, uint32_t offset, void *buf, size_t len)
+{
+    const hal_linux_t *p = ctx;
+    if (!p->has_store || offset > sizeof p->store || len > sizeof p->store - offset) {
+        return HAL_EINVAL;
+    }
+    memcpy(buf, p->store + offset, len);
+    return HAL_OK;
+}
+
+static int op_store_write(void *ctx, uint32_t offset, const void *buf, size_t len)
+{
+    hal_linux_t *p = ctx;
+    if (!p->has_store || offset > sizeof p->store || len > sizeof p->store - offset) {
+        return HAL_EINVAL;
+    }
+    /* Flash semantics: programming can only clear bits of erased storage. */
+    const uint8_t *src = buf;
+    for (size_t i = 0; i < len; i++) {
+        p->store[offset + i] &= src[i];
+    }
+    return store_persist(p);
+}
+
+static int op_store_erase(void *ctx)
+{
+    hal_linux_t *p = ctx;
+    if (!p->has_store) {
+        return HAL_EINVAL;
+    }
+    memset(p->store, ERASED, sizeof p->store);
+    return store_persist(p);
+}
+
+/* ---- CAN ------------------------------------------------------------------------------- */
+
+static int op_can_send(void *ctx, const proto_frame_t *frame)
+{
+    hal_linux_t *p = ctx;
+    if (frame->len > PROTO_FRAME_MAX_LEN) {
+        return HAL_EINVAL;
+    }
+    if (p->state == HAL_CAN_BUS_OFF || p->fd < 0) {
+        return HAL_ENETDOWN;
+    }
+    struct can_frame cf;
+    memset(&cf, 0, sizeof cf);
+    cf.can_id = frame->id & ((frame->flags & PROTO_FRAME_EXT) != 0u ? CAN_EFF_MASK : CAN_SFF_MASK);
+    if ((frame->flags & PROTO_FRAME_EXT) != 0u) {
+        cf.can_id |= CAN_EFF_FLAG;
+    }
+    if ((frame->flags & PROTO_FRAME_RTR) != 0u) {
+        cf.can_id |= CAN_RTR_FLAG;
+    }
+    cf.len = frame->len;
+    memcpy(cf.data, frame->data, frame->len);
+    ssize_t w = write(p->fd, &cf, sizeof cf);
+    if (w == (ssize_t)sizeof cf) {
+        p->tx_frames++;
+        return HAL_OK;
+    }
+    if (w < 0 && (errno == ENOBUFS || errno == EAGAIN)) {
+        p->tx_again++;
+        return HAL_EAGAIN;
+    }
+    p->tx_errors++;
+    if (w < 0 && errno == ENETDOWN) {
+        return HAL_ENETDOWN;
+    }
+    return HAL_EIO;
+}
+
+static int op_can_set_filters(void *ctx, const hal_can_filter_t *filters, size_t n)
+{
+    hal_linux_t *p = ctx;
+    struct can_filter f[HAL_CAN_MAX_FILTERS];
+    if (n > HAL_CAN_MAX_FILTERS) {
+        return HAL_ENOSPC;
+    }
+    for (size_t i = 0; i < n; i++) {
+        uint32_t lim = filters[i].ext ? CAN_EFF_MASK : CAN_SFF_MASK;
+        if (filters[i].id > lim || filters[i].mask > lim) {
+            return HAL_EINVAL;
+        }
+        /* Match the frame format exactly and never pass remote frames. */
+        f[i].can_id = filters[i].id | (filters[i].ext ? CAN_EFF_FLAG : 0u);
+        f[i].can_mask = filters[i].mask | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    }
+    int rc;
+    if (n == 0) {
+        struct can_filter all = {.can_id = 0, .can_mask = 0};
+        rc = setsockopt(p->fd, SOL_CAN_RAW, CAN_RAW_FILTER, &all, sizeof all);
+    } else {
+        rc = setsockopt(p->fd, SOL_CAN_RAW, CAN_RAW_FILTER, f, (socklen_t)(n * sizeof f[0]));
+    }
+    if (rc != 0) {
+        return HAL_EIO;
+    }
+    p->filters_set = true;
+    return HAL_OK;
+}
+
+static hal_can_state_t op_can_get_state(void *ctx, hal_can_counters_t *cnt)
+{
+    hal_linux_t *p = ctx;
+    if (cnt != NULL) {
+        *cnt = p->cnt;
+    }
+    return p->state;
+}
+
+static void op_can_set_state_callback(void *ctx, hal_can_state_cb_t cb, void *user)
+{
+    hal_linux_t *p = ctx;
+    p->state_cb = cb;
+    p->state_cb_user = user;
+}
+
+static int op_can_recover(void *ctx)
+{
+    hal_linux_t *p = ctx;
+    if (!p->netlink_ok) {
+        return HAL_EIO; /* vcan has no controller to restart */
+    }
+    return can_do_restart(p->ifname) == 0 ? HAL_OK : HAL_EIO;
+}
+
+static uint64_t op_time_us(void *ctx)
+{
+    (void)ctx;
+    return hal_linux_now_us();
+}
+
+/* ---- simulated joint drives: the commanded position is the measured one ---------------- */
+
+static int op_joint_enable(void *ctx, bool enable)
+{
+    hal_linux_t *p = ctx;
+    p->joints_on = enable;
+    return HAL_OK;
+}
+
+static int op_joint_write(void *ctx, const float position[HAL_JOINTS])
+{
+    hal_linux_t *p = ctx;
+    if (p->joints_on) {
+        memcpy(p->joint, position, sizeof p->joint);
+    }
+    return HAL_OK;
+}
+
+static int op_joint_read(void *ctx, hal_joint_feedback_t *fb)
+{
+    const hal_linux_t *p = ctx;
+    memset(fb, 0, sizeof *fb);
+    for (unsigned j = 0; j < HAL_JOINTS; j++) {
+        fb->position[j] = p->joint[j];
+        fb->flags[j] = HAL_JOINT_FB_VALID;
+    }
+    return HAL_OK;
+}
+
+const hal_ops_t hal_linux_ops = {
+    .can_send = op_can_send,
+    .can_set_filters = op_can_set_filters,
+    .can_get_state = op_can_get_state,
+    .can_set_state_callback = op_can_set_state_callback,
+    .can_recover = op_can_recover,
+    .time_us = op_time_us,
+    .joint_enable = op_joint_enable,
+    .joint_write = op_joint_write,
+    .joint_read = op_joint_read,
+    .store_size = op_store_size,
+    .store_read = op_store_read,
+    .store_write = op_store_write,
+    .store_erase = op_store_erase,
+    .watchdog_start = NULL,
+    .watchdog_kick = NULL,
+};
+
+static hal_can_state_t from_socketcan(int st)
+{
+    switch (st) {
+    case CAN_STATE_ERROR_ACTIVE:
+        return HAL_CAN_ERROR_ACTIVE;
+    case CAN_STATE_ERROR_WARNING:
+        return HAL_CAN_ERROR_WARNING;
+    case CAN_STATE_ERROR_PASSIVE:
+        return HAL_CAN_ERROR_PASSIVE;
+    case CAN_STATE_BUS_OFF:
+        return HAL_CAN_BUS_OFF;
+    default:
+        return HAL_CAN_STOPPED;
+    }
+}
+
+void hal_linux_poll_state(hal_linux_t *p)
+{
+    if (!p->netlink_ok) {
+        return;
+    }
+    int st = 0;
+    struct can_berr_counter bc = {0, 0};
+    if (can_get_state(p->ifname, &st) != 0) {
+        return;
+    }
+    hal_can_counters_t cnt = p->cnt;
+    if (can_get_berr_counter(p->ifname, &bc) == 0) {
+        cnt.tec = (uint8_t)(bc.txerr > 255u ? 255u : bc.txerr);
+        cnt.rec = (uint8_t)(bc.rxerr > 255u ? 255u : bc.rxerr);
+    }
+    set_state(p, from_socketcan(st), cnt);
+}
+
+int hal_linux_set_bitrate(const char *ifname, uint32_t bitrate, char *err, size_t errlen)
+{
+    int st = 0;
+    if (can_get_state(ifname, &st) != 0) {
+        snprintf(err, errlen, "%s has no CAN controller state (virtual interface?): no bitrate",
+                 ifname);
+        return HAL_EIO;
+    }
+    if (can_do_stop(ifname) != 0 || can_set_bitrate(ifname, bitrate) != 0 ||
+        can_do_start(ifname) != 0) {
+        snprintf(err, errlen,
+                 "setting %s to %u bit/s failed (needs CAP_NET_ADMIN; is the rate supported?)",
+                 ifname, (unsigned)bitrate);
+        return HAL_EIO;
+    }
+    return HAL_OK;
+}
+
+int hal_linux_open(hal_linux_t *p, const char *ifname, const char *store_path, char *err,
+                   size_t errlen)
+{
+    memset(p, 0, sizeof *p);
+    p->fd = -1;
+    p->state = HAL_CAN_STOPPED;
+    if (ifname == NULL || strlen(ifname) == 0 || strlen(ifname) >= sizeof p->ifname) {
+        snprintf(err, errlen, "bad interface name");
+        return HAL_EINVAL;
+    }
+    snprintf(p->ifname, sizeof p->ifname, "%s", ifname);
+    if (store_path != NULL) {
+        if (strlen(store_path) >= sizeof p->store_path - 8u) {
+            snprintf(err, errlen, "parameter file name too long");
+            return HAL_EINVAL;
+        }
+        snprintf(p->store_path, sizeof p->store_path, "%s", store_path);
+        p->has_store = true;
+        int rc = store_load(p, err, errlen);
+        if (rc != HAL_OK) {
+            return rc;
+        }
+    }
+
+    int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+    if (fd < 0) {
+        snprintf(err, errlen, "socket(PF_CAN): %s (no CAN support in this kernel?)",
+                 strerror(errno));
+        return HAL_EIO;
+    }
+    struct ifreq ifr;
+    memset(&ifr, 0, sizeof ifr);
+    snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "%s", ifname);
+    if (ioctl(fd, SIOCGIFINDEX, &ifr) != 0) {
+        snprintf(err, errlen, "%s: %s", ifname, strerror(errno));
+        close(fd);
+        return HAL_EINVAL;
+    }
+    int ifindex = ifr.ifr_ifindex;
+    p->mtu = CAN_MTU;
+    if (ioctl(fd, SIOCGIFMTU, &ifr) == 0) {
+        p->mtu = ifr.ifr_mtu;
+    }
+    int one = 1;
+    if (p->mtu == (int)CANFD_MTU &&
+        setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &one, sizeof one) == 0) {
+        p->fd_frames = true;
+    }
+    can_err_mask_t errmask = CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_BUSOFF |
+                             CAN_ERR_BUSERROR | CAN_ERR_RESTARTED;
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errmask, sizeof errmask) != 0 ||
+        setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &one, sizeof one) != 0) {
+        snprintf(err, errlen, "setsockopt: %s", strerror(errno));
+        close(fd);
+        return HAL_EIO;
+    }
+    struct sockaddr_can addr;
+    memset(&addr, 0, sizeof addr);
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = ifindex;
+    if (bind(fd, (struct sockaddr *)&addr, sizeof addr) != 0) {
+        snprintf(err, errlen, "bind %s: %s", ifname, strerror(errno));
+        close(fd);
+        return HAL_EIO;
+    }
+    p->fd = fd;
+    p->state = HAL_CAN_ERROR_ACTIVE;
+    /* libsocketcan answers only for real controllers; on vcan its getters fail and the
+     * state comes from error frames alone (vcan never sends any). */
+    int st = 0;
+    p->netlink_ok = can_get_state(ifname, &st) == 0;
+    hal_linux_poll_state(p);
+    return HAL_OK;
+}
+
+void hal_linux_close(hal_linux_t *p)
+{
+    if (p->fd >= 0) {
+        close(p->fd);
+        p->fd = -1;
+    }
+}
+
+static void on_error_frame(hal_linux_t *p, canid_t id, const uint8_t *data)
+{
+    hal_can_state_t st = p->state;
+    hal_can_counters_t cnt = p->cnt;
+    p->rx_err_frames++;
+    if ((id & CAN_ERR_CNT) != 0u) {
+        cnt.tec = data[6];
+        cnt.rec = data[7];
+    }
+    if ((id & CAN_ERR_BUSOFF) != 0u) {
+        st = HAL_CAN_BUS_OFF;
+    } else if ((id & CAN_ERR_RESTARTED) != 0u) {
+        st = HAL_CAN_ERROR_ACTIVE;
+    } else if ((id & CAN_ERR_CRTL) != 0u) {
+        uint8_t c = data[1];
+        if ((c & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0u) {
+            st = HAL_CAN_ERROR_PASSIVE;
+        } else if ((c & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) != 0u) {
+            st = HAL_CAN_ERROR_WARNING;
+        } else if (c == CAN_ERR_CRTL_ACTIVE) {
+            st = HAL_CAN_ERROR_ACTIVE;
+        }
+    }
+    set_state(p, st, cnt);
+}
+
+int hal_linux_recv(hal_linux_t *p, proto_frame_t *frame, uint64_t *t_us)
+{
+    struct canfd_frame cf;
+    struct iovec iov = {.iov_base = &cf, .iov_len = sizeof cf};
+    union {
+        char buf[CMSG_SPACE(sizeof(struct timeval))];
+        struct cmsghdr align;
+    } ctl;
+    struct msghdr msg;
+    memset(&msg, 0, sizeof msg);
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = ctl.buf;
+    msg.msg_controllen = sizeof ctl.buf;
+    ssize_t n = recvmsg(p->fd, &msg, MSG_DONTWAIT);
+    if (n < 0) {
+        if (errno == EAGAIN || errno == EINTR) {
+            return 0;
+        }
+        return errno == ENETDOWN ? HAL_ENETDOWN : HAL_EIO;
+    }
+    uint64_t mono = hal_linux_now_us();
+    uint64_t t = mono;
+    for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c != NULL; c = CMSG_NXTHDR(&msg, c)) {
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMP) {
+            struct timeval tv;
+            memcpy(&tv, CMSG_DATA(c), sizeof tv);
+            /* The kernel stamps in CLOCK_REALTIME; move it onto the monotonic scale by the
+             * age of the frame, so a clock step cannot reach the node. */
+            uint64_t stamp = (uint64_t)tv.tv_sec * 1000000u + (uint64_t)tv.tv_usec;
+            uint64_t real = realtime_us();
+            uint64_t age = real > stamp ? real - stamp : 0u;
+            t = age < mono ? mono - age : mono;
+        }
+    }
+    if ((cf.can_id & CAN_ERR_FLAG) != 0u) {
+        on_error_frame(p, cf.can_id & CAN_ERR_MASK, cf.data);
+        return 0;
+    }
+    if (n != (ssize_t)CAN_MTU && n != (ssize_t)CANFD_MTU) {
+        return 0;
+    }
+    if (cf.len > PROTO_FRAME_MAX_LEN) {
+        p->rx_fd_dropped++; /* CAN FD payloads never carry protocol frames */
+        return 0;
+    }
+    memset(frame, 0, sizeof *frame);
+    if ((cf.can_id & CAN_EFF_FLAG) != 0u) {
+        frame->id = cf.can_id & CAN_EFF_MASK;
+        frame->flags |= PROTO_FRAME_EXT;
+    } else {
+        frame->id = cf.can_id & CAN_SFF_MASK;
+    }
+    if ((cf.can_id & CAN_RTR_FLAG) != 0u) {
+        frame->flags |= PROTO_FRAME_RTR;
+    } else {
+        memcpy(frame->data, cf.data, cf.len);
+    }
+    frame->len = cf.len;
+    *t_us = t;
+    p->rx_frames++;
+    return 1;
+}
+
+int hal_linux_default_filters(hal_linux_t *p, uint8_t node_id)
+{
+    const hal_can_filter_t f[] = {
+        {PROTO_ID(PROTO_FC_ESTOP, 0), 0x780u, false}, /* ESTOP from anyone */
+        {PROTO_ID(PROTO_FC_GAIT_CLOCK, 0), 0x7FFu, false},
+        {PROTO_ID(PROTO_FC_MOTION, 0), 0x7FFu, false},
+        {PROTO_ID(PROTO_FC_NODE_CMD, 0), 0x7FFu, false},
+        {PROTO_ID(PROTO_FC_NODE_CMD, node_id), 0x7FFu, false},
+        {PROTO_ID(PROTO_FC_PARAM_REQ, node_id), 0x7FFu, false},
+    };
+    return op_can_set_filters(p, f, sizeof f / sizeof f[0]) == HAL_OK ? HAL_OK : HAL_EIO;
+}

@@ -1,0 +1,482 @@
+/* legnode: one leg node as a Linux process on a SocketCAN interface. The firmware core
+ * (firmware/node.h) runs unchanged; this file is its main loop: a timerfd control tick on
+ * CLOCK_MONOTONIC, received frames with their kernel timestamps, signals through a signalfd.
+ * See hal/linux/README.md. */
+#include <errno.h>
+#include <getopt.h>
+#include <inttypes.h>
+#include <poll.h>
+#include <sched.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <sys/signalfd.h>
+#include <sys/timerfd.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "hal_linux.h"
+#include "legproto.h"
+#include "node.h"
+
+#ifndef LEG_VERSION
+#define LEG_VERSION "0.0.0"
+#endif
+
+/* Exit codes (also in --help and hal/linux/README.md). */
+enum {
+    EXIT_CLEAN = 0,    /* stopped by SIGINT/SIGTERM after reaching SAFE and a last heartbeat */
+    EXIT_RUNTIME = 1,  /* the interface, the store or the node could not be set up / failed */
+    EXIT_USAGE = 2,    /* bad command line */
+    EXIT_UNSAFE = 3    /* a stop signal came but SAFE was not reached in time (outputs off) */
+};
+
+#define LAT_MAX 200000u
+
+static struct app {
+    hal_linux_t port;
+    hal_ops_t ops; /* the port's table with can_send wrapped */
+    node_t node;
+    uint8_t node_id;
+    bool verbose;
+    bool stopping;
+    bool last_heartbeat_sent;
+    /* GAIT_CLOCK received -> LEG_STATE sent, in microseconds */
+    bool clock_pending;
+    uint64_t clock_rx_us;
+    uint32_t *lat;
+    uint32_t lat_n;
+    uint64_t heartbeats;
+    uint64_t missed_ticks;
+    uint64_t late_ticks; /* ticks that ran more than one period late */
+} app;
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: legnode -i IFACE -n NODE [options]\n"
+            "Runs one leg node (the firmware core) on a SocketCAN interface.\n"
+            "\n"
+            "  -i, --interface IFACE   CAN interface (can0, vcan0, ...); required\n"
+            "  -n, --node ID           node id, 1..127; required\n"
+            "  -l, --leg INDEX         this leg's place in the gait's leg order (default id-1)\n"
+            "  -c, --legs COUNT        legs of the robot (default 4)\n"
+            "  -p, --params FILE       parameter store file (written atomically on SAVE);\n"
+            "                          without it the node runs on defaults and cannot save\n"
+            "  -t, --tick-us US        control tick period in microseconds (default 1000)\n"
+            "  -b, --bitrate BPS       set the bitrate first (real interfaces, libsocketcan)\n"
+            "  -r, --realtime[=PRIO]   SCHED_FIFO (default priority 50) and mlockall;\n"
+            "                          says so and continues when not permitted\n"
+            "  -s, --shutdown-timeout S  seconds to reach SAFE after SIGINT/SIGTERM (default 5)\n"
+            "      --accept-all        no kernel acceptance filters (the node filters)\n"
+            "  -v, --verbose           print state changes\n"
+            "  -h, --help              this text\n"
+            "  -V, --version           version\n"
+            "\n"
+            "SIGINT/SIGTERM: the node stops listening to the bus, goes through its timeout\n"
+            "ladder to SAFE, sends a last heartbeat and exits. A second signal exits at once.\n"
+            "At exit a summary goes to stderr: ticks, missed ticks, frames, and the latency\n"
+            "GAIT_CLOCK received -> LEG_STATE sent (p50, p99).\n"
+            "\n"
+            "Exit codes: 0 clean stop; 1 set-up or runtime error; 2 usage error;\n"
+            "            3 stopped without reaching SAFE in time (outputs disabled).\n");
+}
+
+static bool parse_uint(const char *s, unsigned long lo, unsigned long hi, unsigned long *out)
+{
+    char *end = NULL;
+    errno = 0;
+    unsigned long v = strtoul(s, &end, 0);
+    if (errno != 0 || end == s || *end != '\0' || s[0] == '-' || v < lo || v > hi) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+static int wrapped_send(void *ctx, const proto_frame_t *frame)
+{
+    uint8_t fc = PROTO_ID_FC(frame->id);
+    if (fc == PROTO_FC_LEG_STATE && app.clock_pending) {
+        uint64_t now = hal_linux_now_us();
+        if (app.lat != NULL && app.lat_n < LAT_MAX && now >= app.clock_rx_us) {
+            uint64_t d = now - app.clock_rx_us;
+            app.lat[app.lat_n++] = d > UINT32_MAX ? UINT32_MAX : (uint32_t)d;
+        }
+        app.clock_pending = false;
+    }
+    int rc = hal_linux_ops.can_send(ctx, frame);
+    if (fc == PROTO_FC_HEARTBEAT && rc == HAL_OK) {
+        app.heartbeats++;
+        if (app.stopping) {
+            app.last_heartbeat_sent = true;
+        }
+    }
+    return rc;
+}
+
+static void on_state(void *user, hal_can_state_t state, hal_can_counters_t cnt)
+{
+    (void)cnt;
+    node_on_can_state(user, state);
+    if (app.verbose) {
+        fprintf(stderr, "legnode %u: controller state %d (tec %u, rec %u)\n", app.node_id,
+                (int)state, cnt.tec, cnt.rec);
+    }
+}
+
+static int cmp_u32(const void *a, const void *b)
+{
+    uint32_t x = *(const uint32_t *)a;
+    uint32_t y = *(const uint32_t *)b;
+    return (x > y) - (x < y);
+}
+
+static void report(void)
+{
+    node_status_t st;
+    node_get_status(&app.node, &st);
+    uint32_t drops = 0;
+    for (unsigned k = 0; k < NODE_DROP_KINDS; k++) {
+        drops += st.rx_drop[k];
+    }
+    fprintf(stderr,
+            "legnode %u: summary state %d ticks %" PRIu32 " missed_ticks %" PRIu64
+            " late_ticks %" PRIu64 " rx_frames %" PRIu32 " rx_accepted %" PRIu32
+            " rx_dropped %" PRIu32 " rx_overflow %" PRIu32 " tx_frames %" PRIu32
+            " tx_dropped %" PRIu32 " heartbeats %" PRIu64 " err_frames %" PRIu64
+            " error_reg 0x%04x\n",
+            app.node_id, (int)st.state, st.ticks, app.missed_ticks, app.late_ticks,
+            st.rx_frames, st.rx_accepted, drops, st.rx_overflow, st.tx_frames, st.tx_dropped,
+            app.heartbeats, app.port.rx_err_frames, (unsigned)st.error);
+    fprintf(stderr, "legnode %u: drops foreign %" PRIu32 " unknown %" PRIu32 " length %" PRIu32
+                    " range %" PRIu32 " duplicate %" PRIu32 " stale %" PRIu32
+                    " wrong_state %" PRIu32 "\n",
+            app.node_id, st.rx_drop[NODE_DROP_FOREIGN], st.rx_drop[NODE_DROP_UNKNOWN_ID],
+            st.rx_drop[NODE_DROP_LENGTH], st.rx_drop[NODE_DROP_RANGE],
+            st.rx_drop[NODE_DROP_DUPLICATE], st.rx_drop[NODE_DROP_STALE],
+            st.rx_drop[NODE_DROP_WRONG_STATE]);
+    if (app.lat_n > 0) {
+        qsort(app.lat, app.lat_n, sizeof app.lat[0], cmp_u32);
+        uint32_t p50 = app.lat[(app.lat_n - 1u) / 2u];
+        uint32_t p99 = app.lat[(uint32_t)(((uint64_t)app.lat_n * 99u) / 100u) - (app.lat_n >= 100u ? 1u : 0u)];
+        fprintf(stderr,
+                "legnode %u: latency GAIT_CLOCK rx (kernel stamp) -> LEG_STATE tx: p50 %" PRIu32
+                " us p99 %" PRIu32 " us max %" PRIu32 " us (%" PRIu32 " samples)\n",
+                app.node_id, p50, p99, app.lat[app.lat_n - 1u], app.lat_n);
+    }
+}
+
+static void realtime_mode(int prio)
+{
+    struct sched_param sp = {.sched_priority = prio};
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+        fprintf(stderr,
+                "legnode: real-time mode NOT active: SCHED_FIFO priority %d refused (%s); "
+                "needs root, CAP_SYS_NICE or an RLIMIT_RTPRIO >= %d. Running without it.\n",
+                prio, strerror(errno), prio);
+        return;
+    }
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+        fprintf(stderr,
+                "legnode: real-time mode partly active: SCHED_FIFO %d set, but mlockall "
+                "refused (%s); needs CAP_IPC_LOCK or a larger RLIMIT_MEMLOCK.\n",
+                prio, strerror(errno));
+        return;
+    }
+    fprintf(stderr, "legnode: real-time mode active (SCHED_FIFO %d, memory locked)\n", prio);
+}
+
+static bool is_safe_to_leave(node_state_t s)
+{
+    return s == NODE_SAFE || s == NODE_PREOP || s == NODE_INIT || s == NODE_FAULT ||
+           s == NODE_ESTOP;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"interface", required_argument, NULL, 'i'},
+        {"node", required_argument, NULL, 'n'},
+        {"leg", required_argument, NULL, 'l'},
+        {"legs", required_argument, NULL, 'c'},
+        {"params", required_argument, NULL, 'p'},
+        {"tick-us", required_argument, NULL, 't'},
+        {"bitrate", required_argument, NULL, 'b'},
+        {"realtime", optional_argument, NULL, 'r'},
+        {"shutdown-timeout", required_argument, NULL, 's'},
+        {"accept-all", no_argument, NULL, 'A'},
+        {"verbose", no_argument, NULL, 'v'},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
+    };
+    const char *ifname = NULL;
+    const char *params = NULL;
+    unsigned long node_id = 0;
+    unsigned long leg = 0;
+    bool leg_given = false;
+    unsigned long legs = 4;
+    unsigned long tick_us = 1000;
+    unsigned long bitrate = 0;
+    unsigned long rt_prio = 0;
+    unsigned long shutdown_s = 5;
+    bool accept_all = false;
+    int c;
+    while ((c = getopt_long(argc, argv, "i:n:l:c:p:t:b:r::s:vhV", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'i':
+            ifname = optarg;
+            break;
+        case 'n':
+            if (!parse_uint(optarg, 1, 127, &node_id)) {
+                fprintf(stderr, "legnode: --node must be 1..127, got '%s'\n", optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        case 'l':
+            if (!parse_uint(optarg, 0, 63, &leg)) {
+                fprintf(stderr, "legnode: --leg must be 0..63, got '%s'\n", optarg);
+                return EXIT_USAGE;
+            }
+            leg_given = true;
+            break;
+        case 'c':
+            if (!parse_uint(optarg, 1, 64, &legs)) {
+                fprintf(stderr, "legnode: --legs must be 1..64, got '%s'\n", optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        case 'p':
+            params = optarg;
+            break;
+        case 't':
+            if (!parse_uint(optarg, 100, 20000, &tick_us)) {
+                fprintf(stderr, "legnode: --tick-us must be 100..20000, got '%s'\n", optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        case 'b':
+            if (!parse_uint(optarg, 10000, 8000000, &bitrate)) {
+                fprintf(stderr, "legnode: --bitrate must be 10000..8000000, got '%s'\n", optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        case 'r':
+            rt_prio = 50;
+            if (optarg != NULL && !parse_uint(optarg, 1, 99, &rt_prio)) {
+                fprintf(stderr, "legnode: --realtime priority must be 1..99, got '%s'\n", optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        case 's':
+            if (!parse_uint(optarg, 1, 600, &shutdown_s)) {
+                fprintf(stderr, "legnode: --shutdown-timeout must be 1..600 s, got '%s'\n",
+                        optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        case 'A':
+            accept_all = true;
+            break;
+        case 'v':
+            app.verbose = true;
+            break;
+        case 'h':
+            usage(stdout);
+            return EXIT_CLEAN;
+        case 'V':
+            printf("legnode %s\n", LEG_VERSION);
+            return EXIT_CLEAN;
+        default:
+            usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "legnode: unexpected argument '%s'\n", argv[optind]);
+        return EXIT_USAGE;
+    }
+    if (ifname == NULL || node_id == 0) {
+        fprintf(stderr, "legnode: --interface and --node are required (see --help)\n");
+        return EXIT_USAGE;
+    }
+    if (!leg_given) {
+        leg = node_id - 1u;
+    }
+    if (leg >= legs) {
+        fprintf(stderr, "legnode: --leg %lu is not below --legs %lu\n", leg, legs);
+        return EXIT_USAGE;
+    }
+    app.node_id = (uint8_t)node_id;
+
+    char err[256] = "";
+    if (bitrate != 0 && hal_linux_set_bitrate(ifname, (uint32_t)bitrate, err, sizeof err) != 0) {
+        fprintf(stderr, "legnode: %s\n", err);
+        return EXIT_RUNTIME;
+    }
+    if (hal_linux_open(&app.port, ifname, params, err, sizeof err) != HAL_OK) {
+        fprintf(stderr, "legnode: %s\n", err);
+        return EXIT_RUNTIME;
+    }
+    if (!app.port.netlink_ok && app.verbose) {
+        fprintf(stderr, "legnode %u: %s has no controller state via libsocketcan (vcan?): "
+                        "state from error frames only, no bitrate, no restart\n",
+                app.node_id, ifname);
+    }
+    app.lat = calloc(LAT_MAX, sizeof app.lat[0]);
+    if (rt_prio != 0) {
+        realtime_mode((int)rt_prio);
+    }
+
+    sigset_t sigs;
+    sigemptyset(&sigs);
+    sigaddset(&sigs, SIGINT);
+    sigaddset(&sigs, SIGTERM);
+    sigprocmask(SIG_BLOCK, &sigs, NULL);
+    int sfd = signalfd(-1, &sigs, SFD_CLOEXEC | SFD_NONBLOCK);
+    int tfd = timerfd_create(CLOCK_MONOTONIC, TFD_CLOEXEC | TFD_NONBLOCK);
+    if (sfd < 0 || tfd < 0) {
+        fprintf(stderr, "legnode: signalfd/timerfd: %s\n", strerror(errno));
+        return EXIT_RUNTIME;
+    }
+
+    app.ops = hal_linux_ops;
+    app.ops.can_send = wrapped_send;
+    const hal_t hal = {.ops = &app.ops, .ctx = &app.port};
+    node_config_t cfg;
+    node_config_default(&cfg, (uint8_t)node_id, (uint8_t)leg, (uint8_t)legs);
+    cfg.tick_us = (uint32_t)tick_us;
+    uint64_t now = hal_linux_now_us();
+    if (node_init(&app.node, &hal, &cfg, now) != HAL_OK) {
+        fprintf(stderr, "legnode: node_init refused the configuration (node %lu, leg %lu of %lu,"
+                        " tick %lu us)\n",
+                node_id, leg, legs, tick_us);
+        return EXIT_RUNTIME;
+    }
+    if (app.port.state_cb == NULL) {
+        hal_linux_ops.can_set_state_callback(&app.port, on_state, &app.node);
+    }
+    if (!accept_all && !app.port.filters_set &&
+        hal_linux_default_filters(&app.port, (uint8_t)node_id) != HAL_OK) {
+        fprintf(stderr, "legnode: cannot install the acceptance filters: %s\n", strerror(errno));
+        return EXIT_RUNTIME;
+    }
+
+    uint32_t period = node_tick_period_us(&app.node);
+    struct itimerspec its = {
+        .it_interval = {.tv_sec = (time_t)(period / 1000000u), .tv_nsec = (long)(period % 1000000u) * 1000L},
+        .it_value = {.tv_sec = (time_t)(period / 1000000u), .tv_nsec = (long)(period % 1000000u) * 1000L},
+    };
+    if (timerfd_settime(tfd, 0, &its, NULL) != 0) {
+        fprintf(stderr, "legnode: timerfd_settime: %s\n", strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    if (app.verbose) {
+        fprintf(stderr, "legnode %u: running on %s (mtu %d%s), leg %lu of %lu, tick %" PRIu32
+                        " us, store %s\n",
+                app.node_id, ifname, app.port.mtu, app.port.fd_frames ? ", FD frames" : "", leg,
+                legs, period, params != NULL ? params : "(none)");
+    }
+
+    int status = EXIT_CLEAN;
+    uint64_t stop_deadline = 0;
+    uint64_t next_poll = now;
+    node_state_t last_state = NODE_INIT;
+    for (;;) {
+        struct pollfd pfd[3] = {
+            {.fd = app.port.fd, .events = POLLIN},
+            {.fd = tfd, .events = POLLIN},
+            {.fd = sfd, .events = POLLIN},
+        };
+        if (poll(pfd, 3, 1000) < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            fprintf(stderr, "legnode: poll: %s\n", strerror(errno));
+            status = EXIT_RUNTIME;
+            break;
+        }
+        if ((pfd[2].revents & POLLIN) != 0) {
+            struct signalfd_siginfo si;
+            while (read(sfd, &si, sizeof si) == (ssize_t)sizeof si) {
+                if (app.stopping) {
+                    fprintf(stderr, "legnode %u: second signal: exiting at once\n", app.node_id);
+                    status = EXIT_UNSAFE;
+                    goto out;
+                }
+                app.stopping = true;
+                stop_deadline = hal_linux_now_us() + (uint64_t)shutdown_s * 1000000u;
+                if (app.verbose) {
+                    fprintf(stderr, "legnode %u: signal %u: going SAFE\n", app.node_id,
+                            si.ssi_signo);
+                }
+            }
+        }
+        if ((pfd[0].revents & POLLIN) != 0) {
+            /* Drain what is there; bounded so a flood cannot starve the tick. */
+            for (unsigned k = 0; k < 256u; k++) {
+                proto_frame_t f;
+                uint64_t t = 0;
+                int r = hal_linux_recv(&app.port, &f, &t);
+                if (r <= 0) {
+                    break;
+                }
+                if (app.stopping) {
+                    continue; /* stopping: the bus no longer drives the leg */
+                }
+                if (f.flags == 0u && f.id == PROTO_ID(PROTO_FC_GAIT_CLOCK, 0) && !app.clock_pending) {
+                    app.clock_pending = true;
+                    app.clock_rx_us = t;
+                }
+                (void)node_on_frame(&app.node, &f, t);
+            }
+        }
+        if ((pfd[1].revents & POLLIN) != 0) {
+            uint64_t exp = 0;
+            if (read(tfd, &exp, sizeof exp) == (ssize_t)sizeof exp && exp > 0u) {
+                app.missed_ticks += exp - 1u;
+                if (exp > 1u) {
+                    app.late_ticks++;
+                }
+                now = hal_linux_now_us();
+                node_tick(&app.node, now);
+                if (now >= next_poll) {
+                    hal_linux_poll_state(&app.port);
+                    next_poll = now + 200000u;
+                }
+                node_status_t st;
+                node_get_status(&app.node, &st);
+                if (st.state != last_state && app.verbose) {
+                    fprintf(stderr, "legnode %u: state %d -> %d\n", app.node_id, (int)last_state,
+                            (int)st.state);
+                }
+                last_state = st.state;
+                if (app.stopping) {
+                    if (is_safe_to_leave(st.state) && app.last_heartbeat_sent) {
+                        break;
+                    }
+                    if (now > stop_deadline) {
+                        fprintf(stderr,
+                                "legnode %u: not SAFE %lu s after the stop signal (state %d):"
+                                " outputs disabled, exiting\n",
+                                app.node_id, shutdown_s, (int)st.state);
+                        status = EXIT_UNSAFE;
+                        break;
+                    }
+                    if (!is_safe_to_leave(st.state)) {
+                        app.last_heartbeat_sent = false; /* the last one must show SAFE */
+                    }
+                }
+            }
+        }
+    }
+out:
+    (void)hal_linux_ops.joint_enable(&app.port, false);
+    report();
+    hal_linux_close(&app.port);
+    free(app.lat);
+    return status;
+}

@@ -1,0 +1,418 @@
+/* legctl: the operator's tool for leg nodes on a SocketCAN bus: parameters (read, write,
+ * save, defaults), state machine commands (start, stop, reset, clear-fault), emergency
+ * stop, and the list of live nodes from their heartbeats. */
+#include <errno.h>
+#include <getopt.h>
+#include <inttypes.h>
+#include <math.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hal_linux.h"
+#include "legproto.h"
+#include "param.h"
+
+#ifndef LEG_VERSION
+#define LEG_VERSION "0.0.0"
+#endif
+
+enum {
+    EXIT_OK = 0,
+    EXIT_BUS = 1,     /* interface error, or no answer in time */
+    EXIT_USAGE = 2,   /* bad command line */
+    EXIT_REFUSED = 3, /* the node answered with a refusal (status printed) */
+    EXIT_NONE = 4     /* list: no live node heard */
+};
+
+static hal_linux_t port;
+static double timeout_s = 1.0;
+static unsigned retries = 2;
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: legctl [-i IFACE] [-t SECS] [-r N] COMMAND ...\n"
+            "Talks to leg nodes over CAN.\n"
+            "\n"
+            "  legctl read NODE PARAM           print a parameter (name or index, e.g. 0x0011)\n"
+            "  legctl write NODE PARAM VALUE    write it (type from the table: u32, i32, f32)\n"
+            "  legctl save NODE                 store every parameter (CRC-protected)\n"
+            "  legctl defaults NODE             load the defaults (not saved until save)\n"
+            "  legctl params                    list the parameter table\n"
+            "  legctl start|stop|reset|clear-fault NODE|all\n"
+            "  legctl estop                     broadcast an emergency stop\n"
+            "  legctl list [SECS]               live nodes from heartbeats (default 1 s)\n"
+            "\n"
+            "  -i, --interface IFACE  CAN interface (default can0)\n"
+            "  -t, --timeout SECS     wait for an answer (default 1.0)\n"
+            "  -r, --retries N        resend a request N more times (default 2)\n"
+            "  -h, --help, -V, --version\n"
+            "\n"
+            "Exit codes: 0 done; 1 bus error or no answer; 2 usage error;\n"
+            "            3 the node refused (its status is printed); 4 list: no node heard.\n");
+}
+
+static bool parse_node(const char *s, bool allow_all, uint8_t *out)
+{
+    if (allow_all && strcmp(s, "all") == 0) {
+        *out = 0;
+        return true;
+    }
+    char *end = NULL;
+    unsigned long v = strtoul(s, &end, 0);
+    if (end == s || *end != '\0' || v < 1 || v > 127) {
+        return false;
+    }
+    *out = (uint8_t)v;
+    return true;
+}
+
+static const param_desc_t *parse_param(const char *s)
+{
+    for (size_t i = 0; i < param_count(); i++) {
+        const param_desc_t *d = param_at(i);
+        if (d != NULL && d->name != NULL && strcmp(d->name, s) == 0) {
+            return d;
+        }
+    }
+    char *end = NULL;
+    unsigned long v = strtoul(s, &end, 0);
+    if (end == s || *end != '\0' || v > 0xFFFFu) {
+        return NULL;
+    }
+    return param_find((uint16_t)v);
+}
+
+static const char *type_name(uint8_t t)
+{
+    return t == PROTO_PTYPE_U32 ? "u32" : t == PROTO_PTYPE_I32 ? "i32" : t == PROTO_PTYPE_F32 ? "f32" : "?";
+}
+
+static void print_value(uint8_t type, proto_param_value_t v)
+{
+    if (type == PROTO_PTYPE_F32) {
+        printf("%.9g", (double)v.f32);
+    } else if (type == PROTO_PTYPE_I32) {
+        printf("%" PRId32, v.i32);
+    } else {
+        printf("%" PRIu32, v.u32);
+    }
+}
+
+static const char *status_name(uint8_t st)
+{
+    static const char *const names[] = {"ok",          "unknown index", "wrong type",
+                                        "out of range", "not finite",    "read only",
+                                        "wrong state", "store error",   "bad operation"};
+    return st < sizeof names / sizeof names[0] ? names[st] : "unknown status";
+}
+
+static int send(const proto_frame_t *f)
+{
+    int rc = hal_linux_ops.can_send(&port, f);
+    if (rc != HAL_OK) {
+        fprintf(stderr, "legctl: send on %s failed (HAL status %d)\n", port.ifname, rc);
+        return EXIT_BUS;
+    }
+    return EXIT_OK;
+}
+
+/* Sends req to node and waits for the matching PARAM_RESP (retrying). */
+static int param_call(uint8_t node, proto_param_req_t *req, proto_param_resp_t *resp)
+{
+    static uint8_t seq;
+    const hal_can_filter_t f = {PROTO_ID(PROTO_FC_PARAM_RESP, node), 0x7FFu, false};
+    if (hal_linux_ops.can_set_filters(&port, &f, 1) != HAL_OK) {
+        fprintf(stderr, "legctl: cannot set the receive filter\n");
+        return EXIT_BUS;
+    }
+    for (unsigned attempt = 0; attempt <= retries; attempt++) {
+        req->seq = ++seq;
+        proto_frame_t fr;
+        proto_status_t ps = proto_pack_param_req(node, req, &fr);
+        if (ps != PROTO_OK) {
+            fprintf(stderr, "legctl: request not packed: %s\n", proto_status_name(ps));
+            return EXIT_USAGE;
+        }
+        int rc = send(&fr);
+        if (rc != EXIT_OK) {
+            return rc;
+        }
+        uint64_t deadline = hal_linux_now_us() + (uint64_t)(timeout_s * 1e6);
+        for (;;) {
+            uint64_t now = hal_linux_now_us();
+            if (now >= deadline) {
+                break;
+            }
+            struct pollfd pfd = {.fd = port.fd, .events = POLLIN};
+            int wait_ms = (int)((deadline - now) / 1000u) + 1;
+            if (poll(&pfd, 1, wait_ms) <= 0) {
+                continue;
+            }
+            proto_frame_t in;
+            uint64_t t;
+            while (hal_linux_recv(&port, &in, &t) == 1) {
+                if (proto_unpack_param_resp(&in, resp) == PROTO_OK && resp->seq == req->seq &&
+                    resp->op == req->op) {
+                    return EXIT_OK;
+                }
+            }
+        }
+    }
+    fprintf(stderr, "legctl: node %u did not answer within %.1f s (%u attempts)\n", node,
+            timeout_s, retries + 1u);
+    return EXIT_BUS;
+}
+
+static int cmd_param(int op, int argc, char **argv)
+{
+    uint8_t node;
+    int want = op == PROTO_PARAM_READ ? 2 : op == PROTO_PARAM_WRITE ? 3 : 1;
+    if (argc != want || !parse_node(argv[0], false, &node)) {
+        fprintf(stderr, "legctl: expected NODE (1..127)%s (see --help)\n",
+                op == PROTO_PARAM_READ ? " PARAM" : op == PROTO_PARAM_WRITE ? " PARAM VALUE" : "");
+        return EXIT_USAGE;
+    }
+    proto_param_req_t req;
+    memset(&req, 0, sizeof req);
+    req.op = (uint8_t)op;
+    const param_desc_t *d = NULL;
+    if (argc >= 2) {
+        d = parse_param(argv[1]);
+        if (d == NULL) {
+            fprintf(stderr, "legctl: unknown parameter '%s' (legctl params lists them)\n", argv[1]);
+            return EXIT_USAGE;
+        }
+        req.index = d->index;
+        req.type = d->type;
+    }
+    if (op == PROTO_PARAM_WRITE) {
+        char *end = NULL;
+        errno = 0;
+        if (d->type == PROTO_PTYPE_F32) {
+            /* NaN and Inf are passed on on purpose: refusing them is the node's job. */
+            req.value.f32 = strtof(argv[2], &end);
+        } else if (d->type == PROTO_PTYPE_I32) {
+            long v = strtol(argv[2], &end, 0);
+            if (v < INT32_MIN || v > INT32_MAX) {
+                errno = ERANGE;
+            }
+            req.value.i32 = (int32_t)v;
+        } else {
+            unsigned long long v = strtoull(argv[2], &end, 0);
+            if (argv[2][0] == '-' || v > UINT32_MAX) {
+                errno = ERANGE;
+            }
+            req.value.u32 = (uint32_t)v;
+        }
+        if (errno != 0 || end == argv[2] || *end != '\0') {
+            fprintf(stderr, "legctl: '%s' is not a %s value\n", argv[2], type_name(d->type));
+            return EXIT_USAGE;
+        }
+    }
+    proto_param_resp_t resp;
+    int rc = param_call(node, &req, &resp);
+    if (rc != EXIT_OK) {
+        return rc;
+    }
+    if (resp.status != PROTO_PST_OK) {
+        fprintf(stderr, "legctl: node %u refused: %s (status %u)\n", node,
+                status_name(resp.status), resp.status);
+        return EXIT_REFUSED;
+    }
+    if (op == PROTO_PARAM_READ || op == PROTO_PARAM_WRITE) {
+        printf("%u %s 0x%04x %s ", node, d->name != NULL ? d->name : "?", resp.index,
+               type_name(resp.type));
+        print_value(resp.type, resp.value);
+        printf("\n");
+    } else {
+        printf("%u %s ok\n", node, op == PROTO_PARAM_SAVE ? "save" : "defaults");
+    }
+    return EXIT_OK;
+}
+
+static int cmd_node(uint8_t command, int argc, char **argv)
+{
+    uint8_t node;
+    if (argc != 1 || !parse_node(argv[0], true, &node)) {
+        fprintf(stderr, "legctl: expected NODE (1..127) or 'all'\n");
+        return EXIT_USAGE;
+    }
+    proto_node_cmd_t m = {.command = command};
+    proto_frame_t f;
+    if (proto_pack_node_cmd(node, &m, &f) != PROTO_OK) {
+        return EXIT_USAGE;
+    }
+    return send(&f);
+}
+
+static int cmd_list(int argc, char **argv)
+{
+    double secs = 1.0;
+    if (argc > 1) {
+        return EXIT_USAGE;
+    }
+    if (argc == 1) {
+        char *end = NULL;
+        secs = strtod(argv[0], &end);
+        if (end == argv[0] || *end != '\0' || !isfinite(secs) || secs <= 0 || secs > 3600) {
+            fprintf(stderr, "legctl: list takes seconds, 0..3600\n");
+            return EXIT_USAGE;
+        }
+    }
+    const hal_can_filter_t f = {PROTO_ID(PROTO_FC_HEARTBEAT, 0), 0x780u, false};
+    (void)hal_linux_ops.can_set_filters(&port, &f, 1);
+    static proto_heartbeat_t last[128];
+    static unsigned count[128];
+    const proto_value_table_t *states = NULL;
+    const proto_msg_desc_t *d = proto_msg_by_fc(PROTO_FC_HEARTBEAT);
+    for (uint8_t i = 0; d != NULL && i < d->signal_count; i++) {
+        if (strcmp(d->signals[i].name, "state") == 0) {
+            states = d->signals[i].values;
+        }
+    }
+    uint64_t deadline = hal_linux_now_us() + (uint64_t)(secs * 1e6);
+    for (uint64_t now = hal_linux_now_us(); now < deadline; now = hal_linux_now_us()) {
+        struct pollfd pfd = {.fd = port.fd, .events = POLLIN};
+        if (poll(&pfd, 1, (int)((deadline - now) / 1000u) + 1) <= 0) {
+            continue;
+        }
+        proto_frame_t in;
+        uint64_t t;
+        while (hal_linux_recv(&port, &in, &t) == 1) {
+            proto_heartbeat_t hb;
+            if (proto_unpack_heartbeat(&in, &hb) == PROTO_OK) {
+                uint8_t n = PROTO_ID_NODE(in.id);
+                last[n] = hb;
+                count[n]++;
+            }
+        }
+    }
+    unsigned live = 0;
+    for (unsigned n = 1; n < 128; n++) {
+        if (count[n] == 0) {
+            continue;
+        }
+        if (live++ == 0) {
+            printf("node state     error rx_ok rx_bad clock_losses heartbeats\n");
+        }
+        const char *sn = proto_value_name(states, last[n].state);
+        printf("%4u %-8s 0x%02x  %5u %6u %12u %10u\n", n, sn != NULL ? sn : "?",
+               last[n].error_reg, last[n].rx_ok, last[n].rx_bad, last[n].clock_timeouts,
+               count[n]);
+    }
+    if (live == 0) {
+        fprintf(stderr, "legctl: no heartbeat on %s in %.1f s\n", port.ifname, secs);
+        return EXIT_NONE;
+    }
+    return EXIT_OK;
+}
+
+static int cmd_params(void)
+{
+    printf("index  name                 type access\n");
+    for (size_t i = 0; i < param_count(); i++) {
+        const param_desc_t *d = param_at(i);
+        printf("0x%04x %-20s %s  %s\n", d->index, d->name != NULL ? d->name : "?",
+               type_name(d->type),
+               d->access == 0 ? "read-only" : d->access == 1 ? "preop" : "any");
+    }
+    return EXIT_OK;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option lo[] = {
+        {"interface", required_argument, NULL, 'i'}, {"timeout", required_argument, NULL, 't'},
+        {"retries", required_argument, NULL, 'r'},   {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},         {NULL, 0, NULL, 0},
+    };
+    const char *ifname = "can0";
+    int c;
+    while ((c = getopt_long(argc, argv, "+i:t:r:hV", lo, NULL)) != -1) {
+        char *end = NULL;
+        switch (c) {
+        case 'i':
+            ifname = optarg;
+            break;
+        case 't':
+            timeout_s = strtod(optarg, &end);
+            if (end == optarg || *end != '\0' || !(timeout_s > 0 && timeout_s <= 60)) {
+                fprintf(stderr, "legctl: --timeout must be 0..60 s\n");
+                return EXIT_USAGE;
+            }
+            break;
+        case 'r': {
+            unsigned long v = strtoul(optarg, &end, 10);
+            if (end == optarg || *end != '\0' || v > 20) {
+                fprintf(stderr, "legctl: --retries must be 0..20\n");
+                return EXIT_USAGE;
+            }
+            retries = (unsigned)v;
+            break;
+        }
+        case 'h':
+            usage(stdout);
+            return EXIT_OK;
+        case 'V':
+            printf("legctl %s\n", LEG_VERSION);
+            return EXIT_OK;
+        default:
+            usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if (optind >= argc) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    const char *cmd = argv[optind];
+    int n = argc - optind - 1;
+    char **args = argv + optind + 1;
+    if (strcmp(cmd, "params") == 0) {
+        return cmd_params();
+    }
+    static const char *const known[] = {"read", "write", "save", "defaults", "start", "stop",
+                                        "reset", "clear-fault", "estop", "list"};
+    bool ok = false;
+    for (size_t i = 0; i < sizeof known / sizeof known[0]; i++) {
+        ok = ok || strcmp(cmd, known[i]) == 0;
+    }
+    if (!ok) {
+        fprintf(stderr, "legctl: unknown command '%s' (see --help)\n", cmd);
+        return EXIT_USAGE;
+    }
+    char err[256] = "";
+    if (hal_linux_open(&port, ifname, NULL, err, sizeof err) != HAL_OK) {
+        fprintf(stderr, "legctl: %s\n", err);
+        return EXIT_BUS;
+    }
+    int rc;
+    if (strcmp(cmd, "read") == 0) {
+        rc = cmd_param(PROTO_PARAM_READ, n, args);
+    } else if (strcmp(cmd, "write") == 0) {
+        rc = cmd_param(PROTO_PARAM_WRITE, n, args);
+    } else if (strcmp(cmd, "save") == 0) {
+        rc = cmd_param(PROTO_PARAM_SAVE, n, args);
+    } else if (strcmp(cmd, "defaults") == 0) {
+        rc = cmd_param(PROTO_PARAM_DEFAULTS, n, args);
+    } else if (strcmp(cmd, "start") == 0) {
+        rc = cmd_node(PROTO_CMD_START, n, args);
+    } else if (strcmp(cmd, "stop") == 0) {
+        rc = cmd_node(PROTO_CMD_STOP, n, args);
+    } else if (strcmp(cmd, "reset") == 0) {
+        rc = cmd_node(PROTO_CMD_RESET, n, args);
+    } else if (strcmp(cmd, "clear-fault") == 0) {
+        rc = cmd_node(PROTO_CMD_CLEAR_FAULT, n, args);
+    } else if (strcmp(cmd, "estop") == 0) {
+        proto_estop_t m = {.reason = PROTO_ESTOP_OPERATOR};
+        proto_frame_t f;
+        rc = n != 0 ? EXIT_USAGE : proto_pack_estop(0, &m, &f) == PROTO_OK ? send(&f) : EXIT_USAGE;
+    } else {
+        rc = cmd_list(n, args);
+    }
+    hal_linux_close(&port);
+    return rc;
+}

@@ -7,6 +7,11 @@ if(CMAKE_CROSSCOMPILING)
   return()
 endif()
 
+# The log checker the scripts use (decodes with the protocol table, gaits from the library).
+add_executable(vcancheck vcancheck.c)
+target_link_libraries(vcancheck PRIVATE legfw legproto m)
+target_compile_definitions(vcancheck PRIVATE _GNU_SOURCE)
+
 set(results ${CMAKE_CURRENT_BINARY_DIR}/results)
 set(runner ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan)
 set(bins "")

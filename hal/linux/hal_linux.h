@@ -17,10 +17,10 @@
 typedef struct hal_linux {
     int fd; /* CAN_RAW socket, non-blocking; -1 when closed */
     char ifname[HAL_LINUX_IFNAMSIZ];
-    int mtu;              /* 16 classic, 72 CAN FD capable */
-    bool fd_frames;       /* CAN_RAW_FD_FRAMES enabled (MTU allows) */
-    bool netlink_ok;      /* libsocketcan getters work (a real controller, not vcan) */
-    bool filters_set;     /* can_set_filters was called */
+    int mtu;          /* 16 classic, 72 CAN FD capable */
+    bool fd_frames;   /* CAN_RAW_FD_FRAMES enabled (MTU allows) */
+    bool netlink_ok;  /* libsocketcan getters work (a real controller, not vcan) */
+    bool filters_set; /* can_set_filters was called */
     hal_can_state_t state;
     hal_can_counters_t cnt;
     hal_can_state_cb_t state_cb;

@@ -27,10 +27,10 @@
 
 /* Exit codes (also in --help and hal/linux/README.md). */
 enum {
-    EXIT_CLEAN = 0,    /* stopped by SIGINT/SIGTERM after reaching SAFE and a last heartbeat */
-    EXIT_RUNTIME = 1,  /* the interface, the store or the node could not be set up / failed */
-    EXIT_USAGE = 2,    /* bad command line */
-    EXIT_UNSAFE = 3    /* a stop signal came but SAFE was not reached in time (outputs off) */
+    EXIT_CLEAN = 0,   /* stopped by SIGINT/SIGTERM after reaching SAFE and a last heartbeat */
+    EXIT_RUNTIME = 1, /* the interface, the store or the node could not be set up / failed */
+    EXIT_USAGE = 2,   /* bad command line */
+    EXIT_UNSAFE = 3   /* a stop signal came but SAFE was not reached in time (outputs off) */
 };
 
 #define LAT_MAX 200000u
@@ -148,12 +148,12 @@ static void report(void)
             " rx_dropped %" PRIu32 " rx_overflow %" PRIu32 " tx_frames %" PRIu32
             " tx_dropped %" PRIu32 " heartbeats %" PRIu64 " err_frames %" PRIu64
             " error_reg 0x%04x\n",
-            app.node_id, (int)st.state, st.ticks, app.missed_ticks, app.late_ticks,
-            st.rx_frames, st.rx_accepted, drops, st.rx_overflow, st.tx_frames, st.tx_dropped,
-            app.heartbeats, app.port.rx_err_frames, (unsigned)st.error);
-    fprintf(stderr, "legnode %u: drops foreign %" PRIu32 " unknown %" PRIu32 " length %" PRIu32
-                    " range %" PRIu32 " duplicate %" PRIu32 " stale %" PRIu32
-                    " wrong_state %" PRIu32 "\n",
+            app.node_id, (int)st.state, st.ticks, app.missed_ticks, app.late_ticks, st.rx_frames,
+            st.rx_accepted, drops, st.rx_overflow, st.tx_frames, st.tx_dropped, app.heartbeats,
+            app.port.rx_err_frames, (unsigned)st.error);
+    fprintf(stderr,
+            "legnode %u: drops foreign %" PRIu32 " unknown %" PRIu32 " length %" PRIu32
+            " range %" PRIu32 " duplicate %" PRIu32 " stale %" PRIu32 " wrong_state %" PRIu32 "\n",
             app.node_id, st.rx_drop[NODE_DROP_FOREIGN], st.rx_drop[NODE_DROP_UNKNOWN_ID],
             st.rx_drop[NODE_DROP_LENGTH], st.rx_drop[NODE_DROP_RANGE],
             st.rx_drop[NODE_DROP_DUPLICATE], st.rx_drop[NODE_DROP_STALE],
@@ -161,7 +161,8 @@ static void report(void)
     if (app.lat_n > 0) {
         qsort(app.lat, app.lat_n, sizeof app.lat[0], cmp_u32);
         uint32_t p50 = app.lat[(app.lat_n - 1u) / 2u];
-        uint32_t p99 = app.lat[(uint32_t)(((uint64_t)app.lat_n * 99u) / 100u) - (app.lat_n >= 100u ? 1u : 0u)];
+        uint32_t p99 =
+            app.lat[(uint32_t)(((uint64_t)app.lat_n * 99u) / 100u) - (app.lat_n >= 100u ? 1u : 0u)];
         fprintf(stderr,
                 "legnode %u: latency GAIT_CLOCK rx (kernel stamp) -> LEG_STATE tx: p50 %" PRIu32
                 " us p99 %" PRIu32 " us max %" PRIu32 " us (%" PRIu32 " samples)\n",
@@ -273,8 +274,7 @@ int main(int argc, char **argv)
             break;
         case 's':
             if (!parse_uint(optarg, 1, 600, &shutdown_s)) {
-                fprintf(stderr, "legnode: --shutdown-timeout must be 1..600 s, got '%s'\n",
-                        optarg);
+                fprintf(stderr, "legnode: --shutdown-timeout must be 1..600 s, got '%s'\n", optarg);
                 return EXIT_USAGE;
             }
             break;
@@ -322,8 +322,9 @@ int main(int argc, char **argv)
         return EXIT_RUNTIME;
     }
     if (!app.port.netlink_ok && app.verbose) {
-        fprintf(stderr, "legnode %u: %s has no controller state via libsocketcan (vcan?): "
-                        "state from error frames only, no bitrate, no restart\n",
+        fprintf(stderr,
+                "legnode %u: %s has no controller state via libsocketcan (vcan?): "
+                "state from error frames only, no bitrate, no restart\n",
                 app.node_id, ifname);
     }
     app.lat = calloc(LAT_MAX, sizeof app.lat[0]);
@@ -351,8 +352,9 @@ int main(int argc, char **argv)
     cfg.tick_us = (uint32_t)tick_us;
     uint64_t now = hal_linux_now_us();
     if (node_init(&app.node, &hal, &cfg, now) != HAL_OK) {
-        fprintf(stderr, "legnode: node_init refused the configuration (node %lu, leg %lu of %lu,"
-                        " tick %lu us)\n",
+        fprintf(stderr,
+                "legnode: node_init refused the configuration (node %lu, leg %lu of %lu,"
+                " tick %lu us)\n",
                 node_id, leg, legs, tick_us);
         return EXIT_RUNTIME;
     }
@@ -367,16 +369,19 @@ int main(int argc, char **argv)
 
     uint32_t period = node_tick_period_us(&app.node);
     struct itimerspec its = {
-        .it_interval = {.tv_sec = (time_t)(period / 1000000u), .tv_nsec = (long)(period % 1000000u) * 1000L},
-        .it_value = {.tv_sec = (time_t)(period / 1000000u), .tv_nsec = (long)(period % 1000000u) * 1000L},
+        .it_interval = {.tv_sec = (time_t)(period / 1000000u),
+                        .tv_nsec = (long)(period % 1000000u) * 1000L},
+        .it_value = {.tv_sec = (time_t)(period / 1000000u),
+                     .tv_nsec = (long)(period % 1000000u) * 1000L},
     };
     if (timerfd_settime(tfd, 0, &its, NULL) != 0) {
         fprintf(stderr, "legnode: timerfd_settime: %s\n", strerror(errno));
         return EXIT_RUNTIME;
     }
     if (app.verbose) {
-        fprintf(stderr, "legnode %u: running on %s (mtu %d%s), leg %lu of %lu, tick %" PRIu32
-                        " us, store %s\n",
+        fprintf(stderr,
+                "legnode %u: running on %s (mtu %d%s), leg %lu of %lu, tick %" PRIu32
+                " us, store %s\n",
                 app.node_id, ifname, app.port.mtu, app.port.fd_frames ? ", FD frames" : "", leg,
                 legs, period, params != NULL ? params : "(none)");
     }
@@ -427,7 +432,8 @@ int main(int argc, char **argv)
                 if (app.stopping) {
                     continue; /* stopping: the bus no longer drives the leg */
                 }
-                if (f.flags == 0u && f.id == PROTO_ID(PROTO_FC_GAIT_CLOCK, 0) && !app.clock_pending) {
+                if (f.flags == 0u && f.id == PROTO_ID(PROTO_FC_GAIT_CLOCK, 0) &&
+                    !app.clock_pending) {
                     app.clock_pending = true;
                     app.clock_rx_us = t;
                 }

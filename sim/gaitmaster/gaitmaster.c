@@ -24,20 +24,33 @@
 
 enum { EXIT_OK = 0, EXIT_RUNTIME = 1, EXIT_USAGE = 2 };
 
-#define GRAVITY 9.81
+#define GRAVITY   9.81
 #define AUTO_GAIT 255
-#define MAX_CMDS 4096
+#define MAX_CMDS  4096
 
 /* Froude thresholds (Alexander: walk->run near Fr 0.5, trot->gallop near 2-3), with
  * hysteresis so that a speed on a threshold does not make the gait flicker. */
-#define FR_WALK_TO_TROT 0.5
-#define FR_TROT_TO_WALK 0.4
+#define FR_WALK_TO_TROT   0.5
+#define FR_TROT_TO_WALK   0.4
 #define FR_TROT_TO_GALLOP 2.5
 #define FR_GALLOP_TO_TROT 2.0
 
 typedef enum {
-    C_GAIT, C_PERIOD, C_SPEED, C_TURN, C_HEIGHT, C_STEP_HEIGHT, C_RATE, C_HOLD, C_RUN,
-    C_SILENCE, C_RESUME, C_PHASE, C_NODE_CMD, C_ESTOP, C_QUIT
+    C_GAIT,
+    C_PERIOD,
+    C_SPEED,
+    C_TURN,
+    C_HEIGHT,
+    C_STEP_HEIGHT,
+    C_RATE,
+    C_HOLD,
+    C_RUN,
+    C_SILENCE,
+    C_RESUME,
+    C_PHASE,
+    C_NODE_CMD,
+    C_ESTOP,
+    C_QUIT
 } cmd_kind_t;
 
 typedef struct {
@@ -122,7 +135,7 @@ static uint8_t auto_gait(double speed, uint8_t current)
         if (speed == 0.0) {
             return PROTO_GAIT_STAND;
         }
-        return fr >= FR_WALK_TO_TROT ? PROTO_GAIT_TRIPOD
+        return fr >= FR_WALK_TO_TROT                                     ? PROTO_GAIT_TRIPOD
                : (current == PROTO_GAIT_TRIPOD && fr >= FR_TROT_TO_WALK) ? PROTO_GAIT_TRIPOD
                                                                          : PROTO_GAIT_HEXAPOD_WAVE;
     }
@@ -290,7 +303,8 @@ static bool parse_cmd(char *line, cmd_t *c, const char **why)
         }
     } else if (strcmp(k, "speed") == 0) {
         c->kind = C_SPEED;
-        if (a1 == NULL || !num(a1, -10, 10, &c->a) || (tok[3] != NULL && !num(tok[3], -10, 10, &c->b))) {
+        if (a1 == NULL || !num(a1, -10, 10, &c->a) ||
+            (tok[3] != NULL && !num(tok[3], -10, 10, &c->b))) {
             *why = "speed takes vx [vy] in m/s, -10..10";
             return false;
         }
@@ -507,15 +521,24 @@ static void usage(FILE *out)
 int main(int argc, char **argv)
 {
     static const struct option lo[] = {
-        {"interface", required_argument, NULL, 'i'}, {"gait", required_argument, NULL, 'g'},
-        {"period", required_argument, NULL, 'P'},    {"speed", required_argument, NULL, 'x'},
-        {"lateral", required_argument, NULL, 'y'},   {"turn", required_argument, NULL, 'w'},
-        {"height", required_argument, NULL, 'H'},    {"step-height", required_argument, NULL, 'S'},
-        {"leg-length", required_argument, NULL, 'L'}, {"legs", required_argument, NULL, 'c'},
-        {"rate", required_argument, NULL, 'r'},      {"motion-rate", required_argument, NULL, 'm'},
-        {"script", required_argument, NULL, 's'},    {"duration", required_argument, NULL, 'd'},
-        {"start", no_argument, NULL, 'T'},           {"verbose", no_argument, NULL, 'v'},
-        {"help", no_argument, NULL, 'h'},            {"version", no_argument, NULL, 'V'},
+        {"interface", required_argument, NULL, 'i'},
+        {"gait", required_argument, NULL, 'g'},
+        {"period", required_argument, NULL, 'P'},
+        {"speed", required_argument, NULL, 'x'},
+        {"lateral", required_argument, NULL, 'y'},
+        {"turn", required_argument, NULL, 'w'},
+        {"height", required_argument, NULL, 'H'},
+        {"step-height", required_argument, NULL, 'S'},
+        {"leg-length", required_argument, NULL, 'L'},
+        {"legs", required_argument, NULL, 'c'},
+        {"rate", required_argument, NULL, 'r'},
+        {"motion-rate", required_argument, NULL, 'm'},
+        {"script", required_argument, NULL, 's'},
+        {"duration", required_argument, NULL, 'd'},
+        {"start", no_argument, NULL, 'T'},
+        {"verbose", no_argument, NULL, 'v'},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
     const char *ifname = NULL;
@@ -538,28 +561,64 @@ int main(int argc, char **argv)
     while ((c = getopt_long(argc, argv, "i:g:P:x:y:w:H:S:L:c:r:m:s:d:vhV", lo, NULL)) != -1) {
         bool ok = true;
         switch (c) {
-        case 'i': ifname = optarg; break;
+        case 'i':
+            ifname = optarg;
+            break;
         case 'g':
             g.gait_setting = strcmp(optarg, "auto") == 0 ? AUTO_GAIT : gait_by_name(optarg);
             ok = g.gait_setting >= 0;
             break;
-        case 'P': ok = num(optarg, 0.05, 60, &g.period); break;
-        case 'x': ok = num(optarg, -10, 10, &g.vx); break;
-        case 'y': ok = num(optarg, -10, 10, &g.vy); break;
-        case 'w': ok = num(optarg, -10, 10, &g.yaw); break;
-        case 'H': ok = num(optarg, 0, 1.275, &g.height); break;
-        case 'S': ok = num(optarg, 0, 0.51, &g.step_height); break;
-        case 'L': ok = num(optarg, 0.01, 10, &g.leg_length); break;
-        case 'c': ok = num(optarg, 2, 64, &legs) && legs == floor(legs); break;
-        case 'r': ok = num(optarg, 1, 1000, &g.rate_hz); break;
-        case 'm': ok = num(optarg, 0.1, 1000, &g.motion_hz); break;
-        case 's': script = optarg; break;
-        case 'd': ok = num(optarg, 0.001, 1e6, &duration); break;
-        case 'T': start = true; break;
-        case 'v': g.verbose = true; break;
-        case 'h': usage(stdout); return EXIT_OK;
-        case 'V': printf("gaitmaster %s\n", LEG_VERSION); return EXIT_OK;
-        default: usage(stderr); return EXIT_USAGE;
+        case 'P':
+            ok = num(optarg, 0.05, 60, &g.period);
+            break;
+        case 'x':
+            ok = num(optarg, -10, 10, &g.vx);
+            break;
+        case 'y':
+            ok = num(optarg, -10, 10, &g.vy);
+            break;
+        case 'w':
+            ok = num(optarg, -10, 10, &g.yaw);
+            break;
+        case 'H':
+            ok = num(optarg, 0, 1.275, &g.height);
+            break;
+        case 'S':
+            ok = num(optarg, 0, 0.51, &g.step_height);
+            break;
+        case 'L':
+            ok = num(optarg, 0.01, 10, &g.leg_length);
+            break;
+        case 'c':
+            ok = num(optarg, 2, 64, &legs) && legs == floor(legs);
+            break;
+        case 'r':
+            ok = num(optarg, 1, 1000, &g.rate_hz);
+            break;
+        case 'm':
+            ok = num(optarg, 0.1, 1000, &g.motion_hz);
+            break;
+        case 's':
+            script = optarg;
+            break;
+        case 'd':
+            ok = num(optarg, 0.001, 1e6, &duration);
+            break;
+        case 'T':
+            start = true;
+            break;
+        case 'v':
+            g.verbose = true;
+            break;
+        case 'h':
+            usage(stdout);
+            return EXIT_OK;
+        case 'V':
+            printf("gaitmaster %s\n", LEG_VERSION);
+            return EXIT_OK;
+        default:
+            usage(stderr);
+            return EXIT_USAGE;
         }
         if (!ok) {
             fprintf(stderr, "gaitmaster: bad value '%s' for -%c (see --help)\n", optarg, c);

@@ -87,7 +87,10 @@ static const param_desc_t *parse_param(const char *s)
 
 static const char *type_name(uint8_t t)
 {
-    return t == PROTO_PTYPE_U32 ? "u32" : t == PROTO_PTYPE_I32 ? "i32" : t == PROTO_PTYPE_F32 ? "f32" : "?";
+    return t == PROTO_PTYPE_U32   ? "u32"
+           : t == PROTO_PTYPE_I32 ? "i32"
+           : t == PROTO_PTYPE_F32 ? "f32"
+                                  : "?";
 }
 
 static void print_value(uint8_t type, proto_param_value_t v)
@@ -103,9 +106,9 @@ static void print_value(uint8_t type, proto_param_value_t v)
 
 static const char *status_name(uint8_t st)
 {
-    static const char *const names[] = {"ok",          "unknown index", "wrong type",
+    static const char *const names[] = {"ok",           "unknown index", "wrong type",
                                         "out of range", "not finite",    "read only",
-                                        "wrong state", "store error",   "bad operation"};
+                                        "wrong state",  "store error",   "bad operation"};
     return st < sizeof names / sizeof names[0] ? names[st] : "unknown status";
 }
 
@@ -161,8 +164,8 @@ static int param_call(uint8_t node, proto_param_req_t *req, proto_param_resp_t *
             }
         }
     }
-    fprintf(stderr, "legctl: node %u did not answer within %.1f s (%u attempts)\n", node,
-            timeout_s, retries + 1u);
+    fprintf(stderr, "legctl: node %u did not answer within %.1f s (%u attempts)\n", node, timeout_s,
+            retries + 1u);
     return EXIT_BUS;
 }
 
@@ -172,7 +175,9 @@ static int cmd_param(int op, int argc, char **argv)
     int want = op == PROTO_PARAM_READ ? 2 : op == PROTO_PARAM_WRITE ? 3 : 1;
     if (argc != want || !parse_node(argv[0], false, &node)) {
         fprintf(stderr, "legctl: expected NODE (1..127)%s (see --help)\n",
-                op == PROTO_PARAM_READ ? " PARAM" : op == PROTO_PARAM_WRITE ? " PARAM VALUE" : "");
+                op == PROTO_PARAM_READ    ? " PARAM"
+                : op == PROTO_PARAM_WRITE ? " PARAM VALUE"
+                                          : "");
         return EXIT_USAGE;
     }
     proto_param_req_t req;
@@ -218,8 +223,8 @@ static int cmd_param(int op, int argc, char **argv)
         return rc;
     }
     if (resp.status != PROTO_PST_OK) {
-        fprintf(stderr, "legctl: node %u refused: %s (status %u)\n", node,
-                status_name(resp.status), resp.status);
+        fprintf(stderr, "legctl: node %u refused: %s (status %u)\n", node, status_name(resp.status),
+                resp.status);
         return EXIT_REFUSED;
     }
     if (op == PROTO_PARAM_READ || op == PROTO_PARAM_WRITE) {
@@ -299,9 +304,8 @@ static int cmd_list(int argc, char **argv)
             printf("node state     error rx_ok rx_bad clock_losses heartbeats\n");
         }
         const char *sn = proto_value_name(states, last[n].state);
-        printf("%4u %-8s 0x%02x  %5u %6u %12u %10u\n", n, sn != NULL ? sn : "?",
-               last[n].error_reg, last[n].rx_ok, last[n].rx_bad, last[n].clock_timeouts,
-               count[n]);
+        printf("%4u %-8s 0x%02x  %5u %6u %12u %10u\n", n, sn != NULL ? sn : "?", last[n].error_reg,
+               last[n].rx_ok, last[n].rx_bad, last[n].clock_timeouts, count[n]);
     }
     if (live == 0) {
         fprintf(stderr, "legctl: no heartbeat on %s in %.1f s\n", port.ifname, secs);
@@ -317,7 +321,9 @@ static int cmd_params(void)
         const param_desc_t *d = param_at(i);
         printf("0x%04x %-20s %s  %s\n", d->index, d->name != NULL ? d->name : "?",
                type_name(d->type),
-               d->access == 0 ? "read-only" : d->access == 1 ? "preop" : "any");
+               d->access == 0   ? "read-only"
+               : d->access == 1 ? "preop"
+                                : "any");
     }
     return EXIT_OK;
 }
@@ -374,8 +380,8 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "params") == 0) {
         return cmd_params();
     }
-    static const char *const known[] = {"read", "write", "save", "defaults", "start", "stop",
-                                        "reset", "clear-fault", "estop", "list"};
+    static const char *const known[] = {"read", "write", "save",        "defaults", "start",
+                                        "stop", "reset", "clear-fault", "estop",    "list"};
     bool ok = false;
     for (size_t i = 0; i < sizeof known / sizeof known[0]; i++) {
         ok = ok || strcmp(cmd, known[i]) == 0;

@@ -22,6 +22,13 @@ bg() {
 
 pid_of() { eval "echo \$PID_$1"; }
 
+# Drop a pid from the cleanup list (it has been waited for).
+forget() {
+  keep=""
+  for q in $PIDS; do [ "$q" = "$1" ] || keep="$keep $q"; done
+  PIDS=$keep
+}
+
 cleanup() {
   for p in $PIDS; do kill "$p" 2>/dev/null; done
   for p in $PIDS; do wait "$p" 2>/dev/null; done
@@ -49,3 +56,60 @@ start_candump() {
 }
 
 trap 'cleanup; exit 2' INT TERM
+
+# Where figures are measured, for their labels (the VM's /init sets LEG_VCAN_WHERE).
+WHERE=${LEG_VCAN_WHERE:-"direct on this host's $IF (kernel $(uname -r))"}
+
+# Start legnode for nodes 1..N (leg index id-1, N legs) with a parameter file each:
+# start_nodes N [legnode options...]
+start_nodes() {
+  count=$1; shift
+  i=1
+  while [ "$i" -le "$count" ]; do
+    bg "node$i" legnode -i "$IF" -n "$i" -c "$count" -p "params.$i" -v "$@"
+    i=$((i + 1))
+  done
+}
+
+# Ids in candump -L lines: function code << 7 | node.
+hb_id() { printf '%03X' $((0x700 + $1)); }
+ls_id() { printf '%03X' $((0x280 + $1)); }
+
+# Wait until nodes 1..N have each sent a HEARTBEAT (seen in LOG): wait_nodes LOG N SECS
+wait_nodes() {
+  i=1
+  while [ "$i" -le "$2" ]; do
+    wait_lines "$1" " $(hb_id "$i")#" 1 "$3" || return 1
+    i=$((i + 1))
+  done
+}
+
+# Comma list 1..N
+node_list() { seq -s, 1 "$1"; }
+
+# Send SIGTERM to nodes 1..N and check each exits 0 within SECS: stop_nodes N SECS
+stop_nodes() {
+  i=1
+  while [ "$i" -le "$1" ]; do kill -TERM "$(pid_of "node$i")" 2>/dev/null; i=$((i + 1)); done
+  i=1 bad=0
+  while [ "$i" -le "$1" ]; do
+    p=$(pid_of "node$i")
+    n=0
+    while kill -0 "$p" 2>/dev/null && [ $n -lt $(($2 * 10)) ]; do sleep 0.1; n=$((n + 1)); done
+    if kill -0 "$p" 2>/dev/null; then
+      echo "node $i still running $2 s after SIGTERM"; bad=1
+    else
+      wait "$p"; rc=$?
+      [ $rc = 0 ] || { echo "node $i exited with status $rc after SIGTERM"; bad=1; }
+    fi
+    forget "$p"
+    i=$((i + 1))
+  done
+  return $bad
+}
+
+# Print each node's summary and latency lines from its stderr: show_summaries N
+show_summaries() {
+  i=1
+  while [ "$i" -le "$1" ]; do grep -h 'summary\|drops\|latency' "node$i.err"; i=$((i + 1)); done
+}

@@ -121,7 +121,8 @@ static bool is(const rec_t *r, proto_fc_t fc, unsigned node)
 
 static const char *state_name(unsigned s)
 {
-    static const char *const n[] = {"INIT", "PREOP", "STANDING", "WALKING", "SAFE", "FAULT", "ESTOP"};
+    static const char *const n[] = {"INIT", "PREOP", "STANDING", "WALKING",
+                                    "SAFE", "FAULT", "ESTOP"};
     return s < 7 ? n[s] : "?";
 }
 
@@ -228,8 +229,8 @@ static int check_stages(unsigned legs, double tol)
                     if (!in_cyc(expect, p0, p1, tol)) {
                         if (wrong < 3) {
                             printf("     node %u t=%.3f %s at phase %.3f..%.3f, expected %.3f\n",
-                                   nodes[k], r->t, to_transfer ? "lift-off" : "touch-down", p0,
-                                   p1, expect);
+                                   nodes[k], r->t, to_transfer ? "lift-off" : "touch-down", p0, p1,
+                                   expect);
                         }
                         wrong++;
                     }
@@ -301,11 +302,12 @@ static int check_ladder(double stale_ms, double safe_ms, double slack_ms)
             const proto_leg_state_t *ls = &r->m.u.leg_state;
             if (ls->state != last_state) {
                 size_t l = strlen(seq);
-                snprintf(seq + l, sizeof seq - l, "%s%s@%.0fms", l ? " " : "", state_name(ls->state),
-                         (r->t - last) * 1e3);
+                snprintf(seq + l, sizeof seq - l, "%s%s@%.0fms", l ? " " : "",
+                         state_name(ls->state), (r->t - last) * 1e3);
                 last_state = ls->state;
             }
-            if (t_stale < 0 && ((ls->flags & PROTO_LEGF_CLOCK_STALE) != 0u || ls->state == PROTO_STATE_SAFE)) {
+            if (t_stale < 0 &&
+                ((ls->flags & PROTO_LEGF_CLOCK_STALE) != 0u || ls->state == PROTO_STATE_SAFE)) {
                 t_stale = r->t - last;
             }
             if (t_safe < 0 && ls->state == PROTO_STATE_SAFE) {
@@ -406,8 +408,8 @@ static int check_alive(double after)
                 n++;
             }
         }
-        printf("%s node %u: %u heartbeats after t=%.1f s\n", n > 0 ? "ok  " : "FAIL", nodes[k],
-               n, after);
+        printf("%s node %u: %u heartbeats after t=%.1f s\n", n > 0 ? "ok  " : "FAIL", nodes[k], n,
+               after);
         bad |= n == 0;
     }
     return bad;

@@ -1,0 +1,18 @@
+# Four legs walk: every node reaches WALKING and each leg's LEG_STATE stage follows the walk
+# (lift-off at its trigger, touch-down at trigger + 1 - duty). Latency figures are printed.
+. "$(dirname "$0")/lib.sh"
+N=4
+start_candump dump.log
+start_nodes $N
+wait_nodes dump.log $N 20 || fail "not every node sent a heartbeat (see node*.err)"
+bg master gaitmaster -i "$IF" --start --gait walk --period 1.0 --speed 0.3 --duration 8
+wait "$(pid_of master)"; rc=$?; forget "$(pid_of master)"
+[ $rc = 0 ] || fail "gaitmaster exited with status $rc: $(cat master.err)"
+stop_nodes $N 10 || fail "nodes did not stop cleanly on SIGTERM"
+kill "$PID_candump"; sleep 0.2
+vcancheck walking dump.log "$(node_list $N)" || fail "walking"
+vcancheck stages dump.log "$(node_list $N)" --legs $N || fail "stages do not follow the walk"
+vcancheck latency dump.log "$(node_list $N)" --where "$WHERE"
+show_summaries $N
+cleanup
+pass "4 legs walked, stages on their gait phases"

@@ -1,0 +1,16 @@
+# Six legs, tripod gait: every node walks and each leg's stage follows the tripod.
+. "$(dirname "$0")/lib.sh"
+N=6
+start_candump dump.log
+start_nodes $N
+wait_nodes dump.log $N 20 || fail "not every node sent a heartbeat (see node*.err)"
+bg master gaitmaster -i "$IF" --legs $N --start --gait tripod --period 1.0 --speed 0.2 --duration 8
+wait "$(pid_of master)"; rc=$?; forget "$(pid_of master)"
+[ $rc = 0 ] || fail "gaitmaster exited with status $rc: $(cat master.err)"
+stop_nodes $N 10 || fail "nodes did not stop cleanly on SIGTERM"
+kill "$PID_candump"; sleep 0.2
+vcancheck walking dump.log "$(node_list $N)" || fail "walking"
+vcancheck stages dump.log "$(node_list $N)" --legs $N || fail "stages do not follow the tripod"
+show_summaries $N
+cleanup
+pass "6 legs walked the tripod"

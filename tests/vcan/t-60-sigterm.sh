@@ -1,0 +1,32 @@
+# SIGTERM while walking: every node goes SAFE, sends a last heartbeat showing SAFE and exits
+# 0; the command-line contract (--help, --version, usage errors) holds for the three tools.
+. "$(dirname "$0")/lib.sh"
+for t in legnode gaitmaster legctl; do
+  $t --help >/dev/null || fail "$t --help"
+  $t --version | grep -q "^$t " || fail "$t --version"
+  $t --no-such-option >/dev/null 2>&1; rc=$?
+  [ $rc = 2 ] || fail "$t with a bad option exited $rc, expected 2"
+done
+legnode -i "$IF" -n 200 2>/dev/null; [ $? = 2 ] || fail "legnode accepted node id 200"
+legnode -i nosuchcan0 -n 1 2>err.txt; [ $? = 1 ] || fail "legnode on a missing interface"
+grep -q nosuchcan0 err.txt || fail "no clear error for a missing interface: $(cat err.txt)"
+legnode -i "$IF" -n 1 --realtime --help >/dev/null || fail "legnode --realtime --help"
+N=4
+start_candump dump.log
+start_nodes $N
+wait_nodes dump.log $N 20 || fail "no heartbeats"
+bg master gaitmaster -i "$IF" --start --gait trot --period 0.6 --speed 0.5
+sleep 4
+vcancheck walking dump.log "$(node_list $N)" >/dev/null || fail "not walking before SIGTERM"
+stop_nodes $N 10 || fail "nodes did not exit 0 after SIGTERM"
+kill "$(pid_of master)"; wait "$(pid_of master)"; forget "$(pid_of master)"
+kill "$PID_candump"; sleep 0.2
+for i in $(seq 1 $N); do
+  last=$(grep " $(hb_id "$i")#" dump.log | tail -n 1 | sed 's/.*#//')
+  state=$(printf '%d' "0x$(echo "$last" | cut -c1-2)")
+  [ "$state" = 4 ] || fail "node $i: last heartbeat state $state, expected 4 (SAFE)"
+  grep -q 'summary state 4' node$i.err || fail "node $i summary: $(grep summary node$i.err)"
+  echo "node $i: exited 0, last heartbeat SAFE"
+done
+cleanup
+pass "SIGTERM: SAFE, last heartbeat, exit 0"

@@ -356,7 +356,11 @@ void hal_linux_poll_state(hal_linux_t *p)
 int hal_linux_set_bitrate(const char *ifname, uint32_t bitrate, char *err, size_t errlen)
 {
     int st = 0;
-    if (can_get_state(ifname, &st) != 0) {
+    char sys[64 + HAL_LINUX_IFNAMSIZ];
+    struct stat sb;
+    snprintf(sys, sizeof sys, "/sys/class/net/%s/device", ifname);
+    if (strlen(ifname) >= HAL_LINUX_IFNAMSIZ || stat(sys, &sb) != 0 ||
+        can_get_state(ifname, &st) != 0) {
         snprintf(err, errlen, "%s has no CAN controller state (virtual interface?): no bitrate",
                  ifname);
         return HAL_EIO;
@@ -440,8 +444,14 @@ int hal_linux_open(hal_linux_t *p, const char *ifname, const char *store_path, c
     p->state = HAL_CAN_ERROR_ACTIVE;
     /* libsocketcan answers only for real controllers; on vcan its getters fail and the
      * state comes from error frames alone (vcan never sends any). */
+    /* libsocketcan answers only for real controllers, which sit on a bus device (sysfs
+     * "device" link); a virtual link (vcan, vxcan) has none, and asking libsocketcan about
+     * it only makes the library complain on stderr. */
+    char sys[64 + HAL_LINUX_IFNAMSIZ];
+    struct stat sb;
+    snprintf(sys, sizeof sys, "/sys/class/net/%s/device", ifname);
     int st = 0;
-    p->netlink_ok = can_get_state(ifname, &st) == 0;
+    p->netlink_ok = stat(sys, &sb) == 0 && can_get_state(ifname, &st) == 0;
     hal_linux_poll_state(p);
     return HAL_OK;
 }

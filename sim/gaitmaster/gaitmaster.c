@@ -508,7 +508,8 @@ static void usage(FILE *out)
             "                         hold run silence resume start stop reset clear-fault\n"
             "                         estop quit); '#' starts a comment\n"
             "  -d, --duration S       stop after S seconds (default: run until a signal or quit)\n"
-            "      --start            send NODE_CMD START to every leg first\n"
+            "      --start            send NODE_CMD START to every leg (at 0.2 s and 1 s: the\n"
+            "                         nodes need a fresh clock to start)\n"
             "  -v, --verbose          print each script command as it runs\n"
             "  -h, --help, -V, --version\n"
             "\n"
@@ -654,14 +655,12 @@ int main(int argc, char **argv)
         return EXIT_RUNTIME;
     }
     update_gait(0);
-    if (start) {
-        send_node_cmd(0, PROTO_CMD_START);
-    }
     uint64_t t0 = hal_linux_now_us();
     uint64_t last = t0;
     double next_clock = 0;
     double next_motion = 0;
     unsigned ci = 0;
+    unsigned starts_sent = 0;
     for (;;) {
         struct pollfd pfd[2] = {{.fd = tfd, .events = POLLIN}, {.fd = sfd, .events = POLLIN}};
         if (poll(pfd, 2, -1) < 0) {
@@ -695,6 +694,12 @@ int main(int argc, char **argv)
             break;
         }
         update_gait(t);
+        /* The nodes accept START only with a fresh gait clock: send it once the clock has
+         * run a little, and once more in case a node was still busy booting. */
+        if (start && starts_sent < 2 && t >= (starts_sent == 0 ? 0.2 : 1.0)) {
+            send_node_cmd(0, PROTO_CMD_START);
+            starts_sent++;
+        }
         if (t >= next_clock) {
             if (!g.silent) {
                 send_clock();

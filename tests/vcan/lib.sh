@@ -1,5 +1,5 @@
-# Helpers shared by the vcan scripts (POSIX sh: they run under busybox in the VM and under
-# any /bin/sh on a host). Each script runs in its own work folder ($LEG_VCAN_WORK) on the
+# Helpers shared by the vcan scripts: POSIX sh plus `local` (dash, busybox ash and bash have
+# it), as they run under busybox in the VM and under any /bin/sh on a host. Each script runs in its own work folder ($LEG_VCAN_WORK) on the
 # bus $LEG_VCAN_IF and exits 0 on pass, non-zero on the first failed check.
 IF=${LEG_VCAN_IF:-vcan0}
 PIDS=""
@@ -14,7 +14,7 @@ pass() { echo "ok: $*"; }
 
 # Start a background program, remember its pid for cleanup: bg NAME CMD...
 bg() {
-  name=$1; shift
+  local name=$1; shift
   "$@" >"$name.out" 2>"$name.err" &
   eval "PID_$name=$!"
   PIDS="$PIDS $!"
@@ -24,12 +24,13 @@ pid_of() { eval "echo \$PID_$1"; }
 
 # Drop a pid from the cleanup list (it has been waited for).
 forget() {
-  keep=""
+  local keep="" q
   for q in $PIDS; do [ "$q" = "$1" ] || keep="$keep $q"; done
   PIDS=$keep
 }
 
 cleanup() {
+  local p
   for p in $PIDS; do kill "$p" 2>/dev/null; done
   for p in $PIDS; do wait "$p" 2>/dev/null; done
   PIDS=""
@@ -37,12 +38,12 @@ cleanup() {
 
 # Wait until FILE holds at least N lines matching REGEX, or SECS pass: wait_lines FILE REGEX N SECS
 wait_lines() {
-  i=0
-  while [ "$i" -lt $(($4 * 10)) ]; do
+  local tries=0 c
+  while [ "$tries" -lt $(($4 * 10)) ]; do
     c=$(grep -cE "$2" "$1" 2>/dev/null || true)
     [ "${c:-0}" -ge "$3" ] && return 0
     sleep 0.1
-    i=$((i + 1))
+    tries=$((tries + 1))
   done
   return 1
 }
@@ -63,8 +64,7 @@ WHERE=${LEG_VCAN_WHERE:-"direct on this host's $IF (kernel $(uname -r))"}
 # Start legnode for nodes 1..N (leg index id-1, N legs) with a parameter file each:
 # start_nodes N [legnode options...]
 start_nodes() {
-  count=$1; shift
-  i=1
+  local count=$1 i=1; shift
   while [ "$i" -le "$count" ]; do
     bg "node$i" legnode -i "$IF" -n "$i" -c "$count" -p "params.$i" -v "$@"
     i=$((i + 1))
@@ -77,7 +77,7 @@ ls_id() { printf '%03X' $((0x280 + $1)); }
 
 # Wait until nodes 1..N have each sent a HEARTBEAT (seen in LOG): wait_nodes LOG N SECS
 wait_nodes() {
-  i=1
+  local i=1
   while [ "$i" -le "$2" ]; do
     wait_lines "$1" " $(hb_id "$i")#" 1 "$3" || return 1
     i=$((i + 1))
@@ -89,9 +89,9 @@ node_list() { seq -s, 1 "$1"; }
 
 # Send SIGTERM to nodes 1..N and check each exits 0 within SECS: stop_nodes N SECS
 stop_nodes() {
-  i=1
+  local i=1 bad=0 p n rc
   while [ "$i" -le "$1" ]; do kill -TERM "$(pid_of "node$i")" 2>/dev/null; i=$((i + 1)); done
-  i=1 bad=0
+  i=1
   while [ "$i" -le "$1" ]; do
     p=$(pid_of "node$i")
     n=0
@@ -110,6 +110,6 @@ stop_nodes() {
 
 # Print each node's summary and latency lines from its stderr: show_summaries N
 show_summaries() {
-  i=1
+  local i=1
   while [ "$i" -le "$1" ]; do grep -h 'summary\|drops\|latency' "node$i.err"; i=$((i + 1)); done
 }

@@ -11,6 +11,10 @@ stop_nodes $N 10 || fail "nodes did not stop cleanly on SIGTERM"
 kill "$PID_candump"; sleep 0.2
 vcancheck walking dump.log "$(node_list $N)" || fail "walking"
 vcancheck stages dump.log "$(node_list $N)" --legs $N || fail "stages do not follow the tripod"
+if vcancheck stages dump.log "$(node_list $N)" --legs $N --shift 1 >shift.out; then
+  cat shift.out; fail "the stage check passed against the wrong legs"
+fi
+echo "ok   the stage check fails against the wrong legs, as it must"
 show_summaries $N
 cleanup
 pass "6 legs walked the tripod"

@@ -20,7 +20,7 @@ kill "$PID_candump"; sleep 0.2
 # Slack: LEG_STATE period (20 ms), the tick, and scheduling (generous inside a VM).
 vcancheck ladder dump.log "$(node_list $N)" --stale-ms "$stale" --safe-ms "$safe" \
   --slack-ms "${LEG_VCAN_SLACK_MS:-150}" || fail "ladder"
-vcancheck resumed dump.log "$(node_list $N)" --within 3 || fail "no resume after the restart"
+vcancheck resumed dump.log "$(node_list $N)" --within 5 || fail "no resume after the restart"
 show_summaries $N
 cleanup
 pass "ladder to SAFE on time, walking again after the master restarted"

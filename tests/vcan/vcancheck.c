@@ -2,9 +2,11 @@
  * and prints figures. Every check prints one line per node and exits 1 when any fails.
  *
  *   vcancheck walking LOG NODES              every node reports WALKING
- *   vcancheck stages LOG NODES [--legs N] [--tol C]
+ *   vcancheck stages LOG NODES [--legs N] [--tol C] [--shift K]
  *       each node's LEG_STATE stage follows its gait: lift-off (SUPPORT -> TRANSFER) happens
  *       at the gait phase of its trigger, touch-down at trigger + 1 - duty, within C cycles
+ *       (--shift K checks against leg index + K instead: the scripts use it to show that
+ *       the check fails on the wrong leg)
  *   vcancheck ladder LOG NODES --stale-ms A --safe-ms B [--slack-ms S]
  *       after the master's last GAIT_CLOCK before its first silence, every node flags the
  *       stale clock by A and reports SAFE by B (+- S), never WALKING in between
@@ -194,11 +196,11 @@ static int check_walking(void)
     return bad;
 }
 
-static int check_stages(unsigned legs, double tol)
+static int check_stages(unsigned legs, double tol, unsigned shift)
 {
     int bad = 0;
     for (unsigned k = 0; k < nnodes; k++) {
-        unsigned leg = nodes[k] - 1u;
+        unsigned leg = (nodes[k] - 1u + shift) % legs;
         const rec_t *prev = NULL;
         unsigned lift = 0, touch = 0, wrong = 0;
         double worst = 0;
@@ -454,7 +456,9 @@ int main(int argc, char **argv)
     if (strcmp(c, "walking") == 0) {
         rc = check_walking();
     } else if (strcmp(c, "stages") == 0) {
-        rc = check_stages((unsigned)opt(argc, argv, "--legs", 4), opt(argc, argv, "--tol", 0.04));
+        unsigned legs = (unsigned)opt(argc, argv, "--legs", 4);
+        rc = check_stages(legs == 0 ? 4 : legs, opt(argc, argv, "--tol", 0.04),
+                          (unsigned)opt(argc, argv, "--shift", 0));
     } else if (strcmp(c, "ladder") == 0) {
         rc = check_ladder(opt(argc, argv, "--stale-ms", 0), opt(argc, argv, "--safe-ms", 0),
                           opt(argc, argv, "--slack-ms", 100));

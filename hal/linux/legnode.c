@@ -86,6 +86,9 @@ static void usage(FILE *out)
 
 static bool parse_uint(const char *s, unsigned long lo, unsigned long hi, unsigned long *out)
 {
+    if (s == NULL) {
+        return false;
+    }
     char *end = NULL;
     errno = 0;
     unsigned long v = strtoul(s, &end, 0);

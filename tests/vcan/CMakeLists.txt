@@ -22,7 +22,7 @@ foreach(tool legnode gaitmaster legctl vcancheck)
 endforeach()
 
 add_test(NAME vcan.suite
-         COMMAND ${runner} --mode auto --results ${results}
+         COMMAND ${runner} --mode auto --infra --results ${results}
                  --cache ${CMAKE_CURRENT_BINARY_DIR}/vm ${bins} --timeout 840)
 set_tests_properties(vcan.suite PROPERTIES LABELS vcan FIXTURES_SETUP vcan TIMEOUT 900)
 

@@ -17,9 +17,9 @@ gaitmaster -i "$IF" --gait walk --period 1.0 --speed 0.3 --duration 5 2>master2.
   fail "gaitmaster (second run) failed"
 stop_nodes $N 10 || fail "nodes did not stop cleanly"
 kill "$PID_candump"; sleep 0.2
-# Slack: LEG_STATE period (20 ms), the tick, and scheduling (generous inside a VM).
+# Slack: LEG_STATE period (20 ms), the tick, and scheduling; the VM sets a larger one.
 vcancheck ladder dump.log "$(node_list $N)" --stale-ms "$stale" --safe-ms "$safe" \
-  --slack-ms "${LEG_VCAN_SLACK_MS:-150}" || fail "ladder"
+  --slack-ms "${LEG_VCAN_SLACK_MS:-60}" || fail "ladder"
 vcancheck resumed dump.log "$(node_list $N)" --within 5 || fail "no resume after the restart"
 show_summaries $N
 cleanup

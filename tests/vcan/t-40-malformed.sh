@@ -5,7 +5,7 @@ N=4
 start_candump dump.log
 start_nodes $N
 wait_nodes dump.log $N 20 || fail "not every node sent a heartbeat"
-bg master gaitmaster -i "$IF" --start --gait walk --period 1.0 --speed 0.3 --duration 14
+bg master gaitmaster -i "$IF" --start --gait walk --period 1.0 --speed 0.3 --duration 24
 sleep 3
 # Wrong lengths, unknown function codes, out-of-range values, extended and remote frames.
 for f in 080#0102 100#01 180#0909 181#07 381#0000 481#00 481#0102030405060708 \
@@ -17,8 +17,8 @@ done
 # extended-id traffic, as fast as the bus takes them (-g 0).
 timeout 2 cangen "$IF" -g 0 -I 080 -L 3 -D r >/dev/null 2>&1
 timeout 2 cangen "$IF" -g 0 -e -I r -L r -D r >/dev/null 2>&1
-t_flood_end=$(date +%s)
-sleep 5
+cansend "$IF" 7F0#01 # marker: the flood is over
+sleep 10
 for i in $(seq 1 $N); do
   kill -0 "$(pid_of node$i)" 2>/dev/null || fail "node $i died: $(tail -n 3 node$i.err)"
 done
@@ -33,13 +33,11 @@ for i in $(seq 1 $N); do
   [ "${dropped:-0}" -gt 0 ] || fail "node $i counted no dropped frames"
   echo "node $i: dropped $dropped malformed frames, missed $missed ticks"
 done
-# The last seconds: every node walking (the log's time base is its first frame).
-t_end=$(awk 'END { gsub(/[()]/, "", $1); print $1 }' dump.log)
-t_start=$(awk 'NR == 1 { gsub(/[()]/, "", $1); print $1 }' dump.log)
-after=$(awk -v a="$t_end" -v b="$t_start" 'BEGIN { print a - b - 3 }')
-awk -v cut="$after" -v t0="$t_start" '{ t = $1; gsub(/[()]/, "", t); if (t - t0 > cut) print }' \
-  dump.log >tail.log
-vcancheck walking tail.log "$(node_list $N)" || fail "not every node walks after the flood"
+# The flood may overflow a node's receive ring (vcan has no bit rate, so cangen -g 0 is far
+# faster than any real bus): gait clock frames are then lost, counted as ring overflows, and
+# the node takes its ladder as designed. After the flood every leg must walk again.
+vcancheck walking dump.log "$(node_list $N)" --from-marker 7F0 --within 10 ||
+  fail "not every node walks again after the flood"
 vcancheck alive dump.log "$(node_list $N)" --after 0 || fail "heartbeats"
 cleanup
 pass "malformed frames and floods counted and ignored; every leg walks on"

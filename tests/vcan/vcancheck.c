@@ -1,7 +1,8 @@
 /* vcancheck: checks a candump -L log of a vcan test run against what the nodes must do,
  * and prints figures. Every check prints one line per node and exits 1 when any fails.
  *
- *   vcancheck walking LOG NODES              every node reports WALKING
+ *   vcancheck walking LOG NODES [--from-marker ID --within S]
+ *       every node reports WALKING (in the S seconds after the first frame with id ID)
  *   vcancheck stages LOG NODES [--legs N] [--tol C] [--shift K]
  *       each node's LEG_STATE stage follows its gait: lift-off (SUPPORT -> TRANSFER) happens
  *       at the gait phase of its trigger, touch-down at trigger + 1 - duty, within C cycles
@@ -170,13 +171,27 @@ static bool in_cyc(double x, double lo, double hi, double tol)
     return off <= span + 2 * tol;
 }
 
-static int check_walking(void)
+/* Time of the first frame with this 11-bit id (a marker a script sent), or -1. */
+static double marker_time(unsigned id)
+{
+    for (size_t i = 0; i < nrecs; i++) {
+        if (recs[i].f.id == id) {
+            return recs[i].t;
+        }
+    }
+    return -1;
+}
+
+static int check_walking(double from, double until)
 {
     int bad = 0;
     for (unsigned k = 0; k < nnodes; k++) {
         double first = -1;
         unsigned n = 0;
         for (size_t i = 0; i < nrecs; i++) {
+            if (recs[i].t < from || recs[i].t > until) {
+                continue;
+            }
             if (is(&recs[i], PROTO_FC_LEG_STATE, nodes[k]) &&
                 recs[i].m.u.leg_state.state == PROTO_STATE_WALKING) {
                 if (first < 0) {
@@ -186,7 +201,8 @@ static int check_walking(void)
             }
         }
         if (first < 0) {
-            printf("FAIL node %u never reported WALKING\n", nodes[k]);
+            printf("FAIL node %u never reported WALKING between t=%.3f and %.3f s\n", nodes[k],
+                   from, until);
             bad = 1;
         } else {
             printf("ok   node %u WALKING from t=%.3f s (%u LEG_STATE frames walking)\n", nodes[k],
@@ -454,7 +470,21 @@ int main(int argc, char **argv)
     const char *c = argv[1];
     int rc;
     if (strcmp(c, "walking") == 0) {
-        rc = check_walking();
+        double from = 0;
+        double until = 1e18;
+        const char *m = opts(argc, argv, "--from-marker", NULL);
+        if (m != NULL) {
+            from = marker_time((unsigned)strtoul(m, NULL, 16));
+            if (from < 0) {
+                fprintf(stderr, "vcancheck: marker %s not in the log\n", m);
+                free(recs);
+                return 2;
+            }
+            until = from + opt(argc, argv, "--within", 5);
+            printf("     marker %s at t=%.3f s: walking required within %.1f s\n", m, from,
+                   until - from);
+        }
+        rc = check_walking(from, until);
     } else if (strcmp(c, "stages") == 0) {
         unsigned legs = (unsigned)opt(argc, argv, "--legs", 4);
         rc = check_stages(legs == 0 ? 4 : legs, opt(argc, argv, "--tol", 0.04),

@@ -15,6 +15,7 @@
 #include <sys/timerfd.h>
 #include <unistd.h>
 
+#include "gait.h"
 #include "hal_linux.h"
 #include "legproto.h"
 
@@ -27,13 +28,6 @@ enum { EXIT_OK = 0, EXIT_RUNTIME = 1, EXIT_USAGE = 2 };
 #define GRAVITY   9.81
 #define AUTO_GAIT 255
 #define MAX_CMDS  4096
-
-/* Froude thresholds (Alexander: walk->run near Fr 0.5, trot->gallop near 2-3), with
- * hysteresis so that a speed on a threshold does not make the gait flicker. */
-#define FR_WALK_TO_TROT   0.5
-#define FR_TROT_TO_WALK   0.4
-#define FR_TROT_TO_GALLOP 2.5
-#define FR_GALLOP_TO_TROT 2.0
 
 typedef enum {
     C_GAIT,
@@ -121,50 +115,27 @@ static int gait_by_name(const char *s)
     return -1;
 }
 
-static const char *gait_name(int id)
+static const char *master_gait_name(int id)
 {
     const char *n = proto_value_name(gait_table(), id);
     return n != NULL ? n : "?";
-}
-
-/* The gait the Froude number asks for, given the current one (hysteresis). */
-static uint8_t auto_gait(double speed, uint8_t current)
-{
-    double fr = speed * speed / (GRAVITY * g.leg_length);
-    if (g.legs == 6) {
-        if (speed == 0.0) {
-            return PROTO_GAIT_STAND;
-        }
-        return fr >= FR_WALK_TO_TROT                                     ? PROTO_GAIT_TRIPOD
-               : (current == PROTO_GAIT_TRIPOD && fr >= FR_TROT_TO_WALK) ? PROTO_GAIT_TRIPOD
-                                                                         : PROTO_GAIT_HEXAPOD_WAVE;
-    }
-    if (speed == 0.0) {
-        return PROTO_GAIT_STAND;
-    }
-    bool galloping = current == PROTO_GAIT_TRANSVERSE_GALLOP;
-    bool trotting = current == PROTO_GAIT_TROT;
-    if (fr >= FR_TROT_TO_GALLOP || (galloping && fr >= FR_GALLOP_TO_TROT)) {
-        return PROTO_GAIT_TRANSVERSE_GALLOP;
-    }
-    if (fr >= FR_WALK_TO_TROT || ((trotting || galloping) && fr >= FR_TROT_TO_WALK)) {
-        return PROTO_GAIT_TROT;
-    }
-    return PROTO_GAIT_WALK;
 }
 
 static void update_gait(double t)
 {
     uint8_t want = g.gait;
     if (g.gait_setting == AUTO_GAIT) {
-        want = auto_gait(hypot(g.vx, g.vy), g.gait);
+        /* The gait library's choice (Froude number, with hysteresis around the switch
+         * points), so that the master and the simulator pick the same gait. */
+        float fr = gait_froude((float)hypot(g.vx, g.vy), (float)g.leg_length);
+        want = (uint8_t)gait_choose_by_froude((uint8_t)g.legs, fr, (gait_id_t)g.gait);
     } else {
         want = (uint8_t)g.gait_setting;
     }
     if (want != g.gait) {
         double v = hypot(g.vx, g.vy);
         fprintf(stderr, "gaitmaster: t=%.3f gait %s -> %s (speed %.3f m/s, Fr %.3f)\n", t,
-                gait_name(g.gait), gait_name(want), v, v * v / (GRAVITY * g.leg_length));
+                master_gait_name(g.gait), master_gait_name(want), v, v * v / (GRAVITY * g.leg_length));
         g.gait = want;
     }
 }
@@ -499,8 +470,7 @@ static void usage(FILE *out)
             "  -H, --height H         body height, m (default 0.25)\n"
             "  -S, --step-height H    foot lift, m (default 0.05)\n"
             "  -L, --leg-length H     leg length for the Froude number, m (default 0.3)\n"
-            "  -c, --legs N           legs of the robot (auto gait: 4 walk/trot/gallop,\n"
-            "                         6 wave/tripod; default 4)\n"
+            "  -c, --legs N           legs of the robot, for the auto gait (default 4)\n"
             "  -r, --rate HZ          GAIT_CLOCK rate (default from the protocol table)\n"
             "  -m, --motion-rate HZ   MOTION rate (default from the protocol table)\n"
             "  -s, --script FILE      timed commands, one per line: '<t s> <command> [args]'\n"
@@ -513,8 +483,9 @@ static void usage(FILE *out)
             "  -v, --verbose          print each script command as it runs\n"
             "  -h, --help, -V, --version\n"
             "\n"
-            "Auto gait (Froude number Fr = v^2/(g h), Alexander): walk -> trot at Fr 0.5\n"
-            "(back below 0.4), trot -> transverse gallop at 2.5 (back below 2.0); speed 0 stands.\n"
+            "Auto gait (Froude number Fr = v^2/(g h), Alexander; the gait library's choice):\n"
+            "4 legs walk -> trot at Fr 0.5 -> transverse gallop at 2.5, 6 legs wave -> tripod,\n"
+            "8 legs wave -> quadrapod, 2 legs walk -> run at 0.5; 10 %% hysteresis.\n"
             "Exit codes: 0 done (duration, quit, SIGINT/SIGTERM); 1 bus error; 2 usage or\n"
             "            script error (file:line: reason).\n");
 }

@@ -10,7 +10,18 @@ done
 legnode -i "$IF" -n 200 2>/dev/null; [ $? = 2 ] || fail "legnode accepted node id 200"
 legnode -i nosuchcan0 -n 1 2>err.txt; [ $? = 1 ] || fail "legnode on a missing interface"
 grep -q nosuchcan0 err.txt || fail "no clear error for a missing interface: $(cat err.txt)"
-legnode -i "$IF" -n 1 --realtime --help >/dev/null || fail "legnode --realtime --help"
+# vcan has no bit rate: --bitrate must fail clearly, not pretend.
+legnode -i "$IF" -n 1 --bitrate 500000 2>br.err; rc=$?
+[ $rc = 1 ] || fail "legnode --bitrate on vcan exited $rc, expected 1"
+grep -q 'no bitrate' br.err || fail "unclear --bitrate error: $(cat br.err)"
+echo "ok   --bitrate on vcan: $(cat br.err)"
+# Real-time mode says whether it is active (root in the VM: it is; elsewhere it may not be).
+bg rt legnode -i "$IF" -n 9 -c 10 --realtime
+sleep 1
+kill -TERM "$(pid_of rt)"; wait "$(pid_of rt)"; rc=$?; forget "$(pid_of rt)"
+grep -q 'real-time mode' rt.err || fail "--realtime said nothing: $(cat rt.err)"
+[ $rc = 0 ] || fail "legnode --realtime exited $rc after SIGTERM in PREOP"
+echo "ok   $(grep 'real-time mode' rt.err)"
 N=4
 start_candump dump.log
 start_nodes $N

@@ -15,6 +15,7 @@
  *   vcancheck latency LOG NODES [--where TEXT]
  *       GAIT_CLOCK on the bus -> the node's next LEG_STATE on the bus, p50 / p99
  *   vcancheck alive LOG NODES --after T      every node still sends HEARTBEAT after T s
+ *   vcancheck gaits LOG NODES [--expect a,b,c] the broadcast gait changes (ids), compared
  * NODES is a comma-separated list of node ids; leg index = node id - 1. Times are seconds
  * from the first frame of the log. Exit codes: 0 pass, 1 a check failed, 2 usage or log error. */
 #include <errno.h>
@@ -433,6 +434,29 @@ static int check_alive(double after)
     return bad;
 }
 
+/* Prints the gait changes of the broadcast clock and compares them with want (comma list of
+ * gait ids, "" = no comparison). */
+static int check_gaits(const char *want)
+{
+    char seen[256] = "";
+    int last = -1;
+    for (size_t i = 0; i < nrecs; i++) {
+        if (recs[i].ok && recs[i].m.fc == PROTO_FC_GAIT_CLOCK &&
+            recs[i].m.u.gait_clock.gait != last) {
+            last = recs[i].m.u.gait_clock.gait;
+            size_t l = strlen(seen);
+            snprintf(seen + l, sizeof seen - l, "%s%d", l ? "," : "", last);
+            printf("     t=%.3f s gait %d (%s)\n", recs[i].t, last, gait_name((gait_id_t)last));
+        }
+    }
+    if (want[0] != '\0' && strcmp(want, seen) != 0) {
+        printf("FAIL gait sequence %s, expected %s\n", seen, want);
+        return 1;
+    }
+    printf("ok   gait sequence %s\n", seen);
+    return 0;
+}
+
 static double opt(int argc, char **argv, const char *name, double def)
 {
     for (int i = 0; i + 1 < argc; i++) {
@@ -496,6 +520,8 @@ int main(int argc, char **argv)
         rc = check_resumed(opt(argc, argv, "--within", 5));
     } else if (strcmp(c, "latency") == 0) {
         rc = check_latency(opts(argc, argv, "--where", "host"));
+    } else if (strcmp(c, "gaits") == 0) {
+        rc = check_gaits(opts(argc, argv, "--expect", ""));
     } else if (strcmp(c, "alive") == 0) {
         rc = check_alive(opt(argc, argv, "--after", 0));
     } else {

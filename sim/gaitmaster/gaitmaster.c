@@ -135,7 +135,8 @@ static void update_gait(double t)
     if (want != g.gait) {
         double v = hypot(g.vx, g.vy);
         fprintf(stderr, "gaitmaster: t=%.3f gait %s -> %s (speed %.3f m/s, Fr %.3f)\n", t,
-                master_gait_name(g.gait), master_gait_name(want), v, v * v / (GRAVITY * g.leg_length));
+                master_gait_name(g.gait), master_gait_name(want), v,
+                v * v / (GRAVITY * g.leg_length));
         g.gait = want;
     }
 }
@@ -478,7 +479,7 @@ static void usage(FILE *out)
             "                         hold run silence resume start stop reset clear-fault\n"
             "                         estop quit); '#' starts a comment\n"
             "  -d, --duration S       stop after S seconds (default: run until a signal or quit)\n"
-            "      --start            send NODE_CMD START to every leg (at 0.2 s and 1 s: the\n"
+            "      --start            send NODE_CMD START to every leg at 0.2, 1, 2 and 3 s (the\n"
             "                         nodes need a fresh clock to start)\n"
             "  -v, --verbose          print each script command as it runs\n"
             "  -h, --help, -V, --version\n"
@@ -665,9 +666,12 @@ int main(int argc, char **argv)
             break;
         }
         update_gait(t);
-        /* The nodes accept START only with a fresh gait clock: send it once the clock has
-         * run a little, and once more in case a node was still busy booting. */
-        if (start && starts_sent < 2 && t >= (starts_sent == 0 ? 0.2 : 1.0)) {
+        /* The nodes accept START only in PREOP with a fresh gait clock: send it once the
+         * clock has run a little, then again at 1, 2 and 3 s for a node that was busy
+         * (booting, or a receive ring overflowed on a loaded machine). A node already
+         * running ignores it (counted as a wrong-state command). */
+        static const double start_at[] = {0.2, 1.0, 2.0, 3.0};
+        if (start && starts_sent < 4u && t >= start_at[starts_sent]) {
             send_node_cmd(0, PROTO_CMD_START);
             starts_sent++;
         }

@@ -113,3 +113,26 @@ show_summaries() {
   local i=1
   while [ "$i" -le "$1" ]; do grep -h 'summary\|drops\|latency' "node$i.err"; i=$((i + 1)); done
 }
+
+# Wait until every node 1..N reports WALKING in LOG (polls the live candump log):
+# wait_walking LOG N SECS
+wait_walking() {
+  local tries=0
+  while [ "$tries" -lt $(($3 * 2)) ]; do
+    vcancheck walking "$1" "$(node_list "$2")" >/dev/null 2>&1 && return 0
+    sleep 0.5
+    tries=$((tries + 1))
+  done
+  vcancheck walking "$1" "$(node_list "$2")"
+  return 1
+}
+
+# Stop the background gait master started with bg master ... (SIGTERM, exit 0 expected).
+stop_master() {
+  local p rc
+  p=$(pid_of master)
+  kill -TERM "$p" 2>/dev/null
+  wait "$p"; rc=$?
+  forget "$p"
+  [ $rc = 0 ] || { echo "gaitmaster exited with status $rc: $(cat master.err)"; return 1; }
+}

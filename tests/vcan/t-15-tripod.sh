@@ -4,13 +4,14 @@ N=6
 start_candump dump.log
 start_nodes $N
 wait_nodes dump.log $N 20 || fail "not every node sent a heartbeat (see node*.err)"
-bg master gaitmaster -i "$IF" --legs $N --start --gait tripod --period 1.0 --speed 0.2 --duration 8
-wait "$(pid_of master)"; rc=$?; forget "$(pid_of master)"
-[ $rc = 0 ] || fail "gaitmaster exited with status $rc: $(cat master.err)"
+bg master gaitmaster -i "$IF" --legs $N --start --gait tripod --period 1.0 --speed 0.2
+wait_walking dump.log $N 30 || fail "not every node walks"
+sleep 6 # six gait cycles of walking for the stage check
+stop_master || fail "gaitmaster"
 stop_nodes $N 10 || fail "nodes did not stop cleanly on SIGTERM"
 kill "$PID_candump"; sleep 0.2
 vcancheck walking dump.log "$(node_list $N)" || fail "walking"
-vcancheck stages dump.log "$(node_list $N)" --legs $N || fail "stages do not follow the tripod"
+vcancheck stages dump.log "$(node_list $N)" --legs $N --tol "${LEG_VCAN_STAGE_TOL:-0.04}" || fail "stages do not follow the tripod"
 if vcancheck stages dump.log "$(node_list $N)" --legs $N --shift 1 >shift.out; then
   cat shift.out; fail "the stage check passed against the wrong legs"
 fi

@@ -9,8 +9,11 @@ stale=$(legctl -i "$IF" read 1 clock_stale_ms | awk '{print $5}')
 safe=$(legctl -i "$IF" read 1 clock_safe_ms | awk '{print $5}')
 [ -n "$stale" ] && [ -n "$safe" ] || fail "cannot read the ladder thresholds with legctl"
 echo "ladder thresholds (node parameters): stale $stale ms, safe $safe ms"
-gaitmaster -i "$IF" --start --gait walk --period 1.0 --speed 0.3 --duration 4 2>master1.err ||
-  fail "gaitmaster (first run) failed"
+bg master gaitmaster -i "$IF" --start --gait walk --period 1.0 --speed 0.3
+wait_walking dump.log $N 30 || fail "not every node walks"
+sleep 2
+stop_master || fail "gaitmaster (first run)"
+mv master.err master1.err
 # The master is gone: wait past the SAFE threshold, then start a new one (new sequence, phase 0).
 sleep $(( (safe + 999) / 1000 + 2 ))
 gaitmaster -i "$IF" --gait walk --period 1.0 --speed 0.3 --duration 5 2>master2.err ||

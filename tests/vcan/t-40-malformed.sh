@@ -5,8 +5,8 @@ N=4
 start_candump dump.log
 start_nodes $N
 wait_nodes dump.log $N 20 || fail "not every node sent a heartbeat"
-bg master gaitmaster -i "$IF" --start --gait walk --period 1.0 --speed 0.3 --duration 24
-sleep 3
+bg master gaitmaster -i "$IF" --start --gait walk --period 1.0 --speed 0.3
+wait_walking dump.log $N 30 || fail "not every node walks before the malformed frames"
 # Wrong lengths, unknown function codes, out-of-range values, extended and remote frames.
 for f in 080#0102 100#01 180#0909 181#07 381#0000 481#00 481#0102030405060708 \
          081#FFFFFFFFFFFFFFFF 080#FFFFFFFF1F000001 12345678#00 081#R 000#0102 \
@@ -22,7 +22,7 @@ sleep 10
 for i in $(seq 1 $N); do
   kill -0 "$(pid_of node$i)" 2>/dev/null || fail "node $i died: $(tail -n 3 node$i.err)"
 done
-wait "$(pid_of master)"; forget "$(pid_of master)"
+stop_master || fail "gaitmaster"
 stop_nodes $N 10 || fail "nodes did not stop cleanly"
 kill "$PID_candump"; sleep 0.2
 show_summaries $N

@@ -27,10 +27,10 @@ start_candump dump.log
 start_nodes $N
 wait_nodes dump.log $N 20 || fail "no heartbeats"
 bg master gaitmaster -i "$IF" --start --gait trot --period 0.6 --speed 0.5
-sleep 4
-vcancheck walking dump.log "$(node_list $N)" >/dev/null || fail "not walking before SIGTERM"
+wait_walking dump.log $N 30 || fail "not walking before SIGTERM"
+sleep 1
 stop_nodes $N 10 || fail "nodes did not exit 0 after SIGTERM"
-kill "$(pid_of master)"; wait "$(pid_of master)"; forget "$(pid_of master)"
+stop_master || fail "gaitmaster"
 kill "$PID_candump"; sleep 0.2
 for i in $(seq 1 $N); do
   last=$(grep " $(hb_id "$i")#" dump.log | tail -n 1 | sed 's/.*#//')

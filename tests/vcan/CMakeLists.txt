@@ -34,3 +34,9 @@ foreach(script IN LISTS scripts)
   add_test(NAME vcan.${name} COMMAND ${runner} --show ${name} --results ${results})
   set_tests_properties(vcan.${name} PROPERTIES LABELS vcan FIXTURES_REQUIRED vcan TIMEOUT 30)
 endforeach()
+
+# The direct path as a developer's machine takes it (link made beforehand, ordinary user):
+# the VM's /init runs the smoke script that way once more.
+add_test(NAME vcan.premade-link-00-smoke COMMAND ${runner} --show premade-00-smoke --results ${results})
+set_tests_properties(vcan.premade-link-00-smoke PROPERTIES LABELS vcan FIXTURES_REQUIRED vcan
+                     TIMEOUT 30 SKIP_RETURN_CODE 77)

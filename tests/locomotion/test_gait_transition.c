@@ -124,7 +124,7 @@ static void run_transition(const gait_t *a, const gait_t *b, float phi0, tr_stat
     traj_leg_t leg[GAIT_MAX_LEGS];
     for (uint8_t i = 0; i < a->leg_count; i++) {
         uint8_t half = (uint8_t)(a->leg_count / 2u);
-        uint8_t side_idx = (uint8_t)((a->leg_count >= 2u) ? i % half : 0u);
+        uint8_t side_idx = (uint8_t)((a->leg_count >= 2u) ? (unsigned)i % (unsigned)half : 0u);
         float side = (i < half) ? 1.0f : -1.0f;
         cfg[i].neutral[0] = -0.3f + 0.6f * (float)side_idx / (float)((half > 1u) ? half - 1u : 1u);
         cfg[i].neutral[1] = 0.18f * side;
@@ -253,7 +253,7 @@ static void plan_errors(void **state)
     assert_int_equal(gait_lookup(GAIT_WALK, 4, 0, &walk), GAIT_OK);
     assert_int_equal(gait_lookup(GAIT_TRIPOD, 6, 0, &tripod), GAIT_OK);
     assert_int_equal(gait_transition_plan(&walk, &tripod, 0.2f, &t), GAIT_ERR_MISMATCH);
-    assert_int_equal(gait_transition_plan(&walk, &walk, NAN, &t), GAIT_ERR_MISMATCH);
+    assert_int_equal(gait_transition_plan(&walk, &walk, NAN, &t), GAIT_ERR_PHASE);
     assert_int_equal(gait_transition_plan(NULL, &walk, 0.0f, &t), GAIT_ERR_NULL);
     gait_t bad = walk;
     bad.legs[1].duty = 0.0f;

@@ -189,6 +189,40 @@ static void broadcast_200hz(void **state)
     rate_row(200, 0.0001, 0.0002);
 }
 
+/* The tick is independent of the broadcast rate: 100 Hz broadcasts tracked by nodes ticking
+ * at 250 Hz and at 2 kHz, with the output bound scaled to the tick (8 rad/s x tick). */
+static void tick_row(uint32_t tick_us)
+{
+    harness_t *h = &H;
+    h_init(h, 4, 4, 100, 50, 20 + tick_us);
+    h_set_tick(h, tick_us);
+    h->master.motion.vx = 0.2f;
+    assert_true(h_start(h, PROTO_GAIT_TROT, RATE, 3500000));
+    h_measure(h, true);
+    h_run(h, RUN_US);
+    print_message("tick %4u us            rms %.6f max %.6f cycle, step max %.5f rad, limited "
+                  "ticks %u\n",
+                  (unsigned)tick_us, h_rms(h), h->err_max, (double)h->step_max,
+                  (unsigned)h->limited_ticks);
+    assert_int_equal(node_tick_period_us(&h->node[0]), tick_us);
+    assert_true(h_rms(h) <= 0.0001);
+    assert_true(h->step_max <= 8.0f * (float)tick_us * 1e-6f + 1e-6f);
+    assert_int_equal(h->limited_ticks, 0);
+    assert_int_equal(h_status(h, 0).state, NODE_WALKING);
+}
+
+static void tick_250hz(void **state)
+{
+    (void)state;
+    tick_row(4000);
+}
+
+static void tick_2khz(void **state)
+{
+    (void)state;
+    tick_row(500);
+}
+
 /* The ladder: dead reckoning from the last frame, hold at +200 ms, SAFE at +1000 ms (within a
  * tick), EMCY CLOCK_LOST set; recovery when the clock returns: 3 good samples with the foot at
  * neutral give STANDING, then WALKING, and EMCY CLOCK_LOST cleared. */
@@ -213,8 +247,25 @@ static void master_stops(void **state)
     h_run(h, 150000);
     s = h_status(h, 0);
     assert_int_equal(s.ladder, NODE_LADDER_HOLD);
+    /* Hold: swings finish (a trot swing lasts 0.325 s), then every foot is in support and
+     * stays where it is. */
+    h_run(h, 450000);
+    float foot[H_MAX_NODES][3];
+    for (unsigned i = 0; i < h->n; i++) {
+        s = h_status(h, i);
+        assert_int_equal(s.stage, PROTO_STAGE_SUPPORT);
+        assert_int_equal(s.ladder, NODE_LADDER_HOLD);
+        memcpy(foot[i], s.foot, sizeof foot[i]);
+    }
+    h_run(h, 100000);
+    for (unsigned i = 0; i < h->n; i++) {
+        s = h_status(h, i);
+        for (unsigned k = 0; k < 3u; k++) {
+            assert_float_equal(s.foot[k], foot[i][k], 1e-5f);
+        }
+    }
     uint32_t emcy0 = h->emcy_set;
-    h_run(h, 1500000);
+    h_run(h, 900000);
     for (unsigned i = 0; i < h->n; i++) {
         uint64_t t_safe = h_change_time(h, i, NODE_SAFE, t_stop);
         uint64_t expect = h_status(h, i).last_clock_us + SAFE_US;
@@ -309,7 +360,11 @@ static void gait_change_every_cycle(void **state)
     }
     report("gait change per cycle", h);
     common_checks(h, t0, 0.0001, 0.0002);
+    /* After the last change the leg follows that gait within the planner's bound. */
+    h_run(h, 4000000);
     node_status_t s = h_status(h, 0);
+    assert_int_equal(s.gait, h->master.gait);
+    assert_true((s.flags & NODE_FLAG_TRANSITION) == 0u);
     print_message("  transitions started: %u for %u gait changes\n",
                   (unsigned)(s.transitions - tr0), changes);
     assert_true(s.transitions - tr0 >= 2u);
@@ -513,6 +568,8 @@ int main(void)
         cmocka_unit_test(broadcast_50hz),
         cmocka_unit_test(broadcast_100hz),
         cmocka_unit_test(broadcast_200hz),
+        cmocka_unit_test(tick_250hz),
+        cmocka_unit_test(tick_2khz),
         cmocka_unit_test(master_stops),
         cmocka_unit_test(master_restarts_new_phase),
         cmocka_unit_test(gait_change_every_cycle),

@@ -9,7 +9,7 @@ endif()
 
 # The log checker the scripts use (decodes with the protocol table, gaits from the library).
 add_executable(vcancheck vcancheck.c)
-target_link_libraries(vcancheck PRIVATE legfw legproto m)
+target_link_libraries(vcancheck PRIVATE legfw legproto_host m)
 target_compile_definitions(vcancheck PRIVATE _GNU_SOURCE)
 
 set(results ${CMAKE_CURRENT_BINARY_DIR}/results)

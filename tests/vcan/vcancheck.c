@@ -26,6 +26,7 @@
 
 #include "gait.h"
 #include "legproto.h"
+#include "proto_log_io.h"
 
 typedef struct {
     double t;
@@ -39,6 +40,8 @@ static size_t nrecs;
 static unsigned nodes[64];
 static unsigned nnodes;
 
+/* Reads the whole log with the protocol's candump reader; a bad line stops with its
+ * file:line:column and reason. */
 static int load(const char *path)
 {
     FILE *fp = fopen(path, "r");
@@ -46,48 +49,25 @@ static int load(const char *path)
         fprintf(stderr, "vcancheck: %s: %s\n", path, strerror(errno));
         return -1;
     }
+    static proto_log_reader_t rd; /* 64 KiB block: not on the stack */
+    proto_log_reader_init(&rd, fp, path, PROTO_LOG_STOP);
     size_t cap = 0;
-    char line[512];
-    unsigned long no = 0;
     double t0 = -1;
-    while (fgets(line, sizeof line, fp) != NULL) {
-        no++;
-        unsigned long sec = 0, usec = 0;
-        char ifn[32], body[256];
-        if (sscanf(line, "(%lu.%lu) %31s %255s", &sec, &usec, ifn, body) != 4) {
-            fprintf(stderr, "%s:%lu: not a candump -L line\n", path, no);
-            fclose(fp);
-            return -1;
+    proto_log_frame_t lf;
+    int r;
+    while ((r = proto_log_read(&rd, &lf)) == 1) {
+        rec_t rec;
+        memset(&rec, 0, sizeof rec);
+        if (!proto_log_to_frame(&lf, &rec.f)) {
+            continue; /* CAN FD: never a protocol frame */
         }
-        char *hash = strchr(body, '#');
-        if (hash == NULL) {
-            fprintf(stderr, "%s:%lu: no '#'\n", path, no);
-            fclose(fp);
-            return -1;
-        }
-        *hash = '\0';
-        const char *data = hash + 1;
-        if (strlen(body) != 3 || *data == '#' || *data == 'R') {
-            continue; /* extended, FD and remote frames are foreign traffic here */
-        }
-        rec_t r;
-        memset(&r, 0, sizeof r);
-        r.f.id = (uint32_t)strtoul(body, NULL, 16);
-        size_t dl = strlen(data);
-        if (dl % 2 != 0 || dl > 16) {
-            continue; /* malformed on purpose (tests inject such frames) */
-        }
-        r.f.len = (uint8_t)(dl / 2);
-        for (size_t i = 0; i < r.f.len; i++) {
-            char b[3] = {data[2 * i], data[2 * i + 1], '\0'};
-            r.f.data[i] = (uint8_t)strtoul(b, NULL, 16);
-        }
-        double t = (double)sec + (double)usec / 1e6;
+        double t = (double)lf.ts_sec + (double)lf.ts_nsec / 1e9;
         if (t0 < 0) {
             t0 = t;
         }
-        r.t = t - t0;
-        r.ok = proto_decode(&r.f, &r.m) == PROTO_OK;
+        rec.t = t - t0;
+        /* Extended, remote and error frames are foreign traffic here (decode refuses them). */
+        rec.ok = proto_decode(&rec.f, &rec.m) == PROTO_OK;
         if (nrecs == cap) {
             cap = cap != 0 ? cap * 2 : 4096;
             rec_t *n = realloc(recs, cap * sizeof *recs);
@@ -97,9 +77,13 @@ static int load(const char *path)
             }
             recs = n;
         }
-        recs[nrecs++] = r;
+        recs[nrecs++] = rec;
     }
     fclose(fp);
+    if (r < 0) {
+        fprintf(stderr, "vcancheck: %s\n", rd.err_text);
+        return -1;
+    }
     return 0;
 }
 

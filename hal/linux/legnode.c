@@ -99,6 +99,12 @@ static bool parse_uint(const char *s, unsigned long lo, unsigned long hi, unsign
     return true;
 }
 
+static bool is_safe_to_leave(node_state_t s)
+{
+    return s == NODE_SAFE || s == NODE_PREOP || s == NODE_INIT || s == NODE_FAULT ||
+           s == NODE_ESTOP;
+}
+
 static int wrapped_send(void *ctx, const proto_frame_t *frame)
 {
     uint8_t fc = PROTO_ID_FC(frame->id);
@@ -113,7 +119,10 @@ static int wrapped_send(void *ctx, const proto_frame_t *frame)
     int rc = hal_linux_ops.can_send(ctx, frame);
     if (fc == PROTO_FC_HEARTBEAT && rc == HAL_OK) {
         app.heartbeats++;
-        if (app.stopping) {
+        proto_heartbeat_t hb;
+        /* Only a heartbeat that itself shows a state safe to leave in can be the last. */
+        if (app.stopping && proto_unpack_heartbeat(frame, &hb) == PROTO_OK &&
+            is_safe_to_leave((node_state_t)hb.state)) {
             app.last_heartbeat_sent = true;
         }
     }
@@ -191,12 +200,6 @@ static void realtime_mode(int prio)
         return;
     }
     fprintf(stderr, "legnode: real-time mode active (SCHED_FIFO %d, memory locked)\n", prio);
-}
-
-static bool is_safe_to_leave(node_state_t s)
-{
-    return s == NODE_SAFE || s == NODE_PREOP || s == NODE_INIT || s == NODE_FAULT ||
-           s == NODE_ESTOP;
 }
 
 int main(int argc, char **argv)
@@ -423,7 +426,8 @@ int main(int argc, char **argv)
                 }
             }
         }
-        if ((pfd[0].revents & POLLIN) != 0) {
+        /* POLLERR too: a socket error (interface down) is consumed by the read. */
+        if ((pfd[0].revents & (POLLIN | POLLERR)) != 0) {
             /* Drain what is there; bounded so a flood cannot starve the tick. */
             for (unsigned k = 0; k < 256u; k++) {
                 proto_frame_t f;
@@ -474,9 +478,6 @@ int main(int argc, char **argv)
                                 app.node_id, shutdown_s, (int)st.state);
                         status = EXIT_UNSAFE;
                         break;
-                    }
-                    if (!is_safe_to_leave(st.state)) {
-                        app.last_heartbeat_sent = false; /* the last one must show SAFE */
                     }
                 }
             }

@@ -15,16 +15,19 @@ target_compile_definitions(vcancheck PRIVATE _GNU_SOURCE)
 set(results ${CMAKE_CURRENT_BINARY_DIR}/results)
 set(runner ${CMAKE_CURRENT_SOURCE_DIR}/run-vcan)
 set(bins "")
+set(bins_sh "")
 foreach(tool legnode gaitmaster legctl vcancheck)
   if(TARGET ${tool})
     list(APPEND bins --bin $<TARGET_FILE:${tool}>)
+    string(APPEND bins_sh " --bin '$<TARGET_FILE:${tool}>'")
   endif()
 endforeach()
 
 add_test(NAME vcan.suite
          COMMAND ${runner} --mode auto --infra --results ${results}
                  --cache ${CMAKE_CURRENT_BINARY_DIR}/vm ${bins} --timeout 840)
-set_tests_properties(vcan.suite PROPERTIES LABELS vcan FIXTURES_SETUP vcan TIMEOUT 900)
+set_tests_properties(vcan.suite PROPERTIES LABELS vcan FIXTURES_SETUP vcan TIMEOUT 900
+                     RESOURCE_LOCK vcan-vm)
 
 file(GLOB scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/t-*.sh)
 list(SORT scripts)
@@ -40,3 +43,13 @@ endforeach()
 add_test(NAME vcan.premade-link-00-smoke COMMAND ${runner} --show premade-00-smoke --results ${results})
 set_tests_properties(vcan.premade-link-00-smoke PROPERTIES LABELS vcan FIXTURES_REQUIRED vcan
                      TIMEOUT 30 SKIP_RETURN_CODE 77)
+
+# The runner must notice a VM that never reaches the end of the suite: a guest with too
+# little memory dies in the kernel, prints no exit marker, and run-vcan has to exit 4 with a
+# clear message (any other status fails this test).
+add_test(NAME vcan.runner-detects-dead-vm
+         COMMAND sh -c "LEG_VCAN_QEMU_MEM=24 '${runner}' --mode vm --only 00-smoke --timeout 60 \
+--results '${CMAKE_CURRENT_BINARY_DIR}/results-dead' --cache '${CMAKE_CURRENT_BINARY_DIR}/vm' \
+${bins_sh}; rc=$?; echo \"run-vcan exit status $rc (4 expected)\"; [ $rc = 4 ]")
+set_tests_properties(vcan.runner-detects-dead-vm PROPERTIES LABELS vcan TIMEOUT 120
+                     RESOURCE_LOCK vcan-vm)

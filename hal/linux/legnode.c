@@ -50,7 +50,8 @@ static struct app {
     uint32_t lat_n;
     uint64_t heartbeats;
     uint64_t missed_ticks;
-    uint64_t late_ticks; /* ticks that ran more than one period late */
+    uint64_t late_ticks;  /* ticks that ran more than one period late */
+    uint64_t can_changes; /* controller state changes seen */
 } app;
 
 static void usage(FILE *out)
@@ -159,10 +160,10 @@ static void report(void)
             " late_ticks %" PRIu64 " rx_frames %" PRIu32 " rx_accepted %" PRIu32
             " rx_dropped %" PRIu32 " rx_overflow %" PRIu32 " tx_frames %" PRIu32
             " tx_dropped %" PRIu32 " heartbeats %" PRIu64 " err_frames %" PRIu64
-            " error_reg 0x%04x\n",
+            " can_state %d can_changes %" PRIu64 " error_reg 0x%04x\n",
             app.node_id, (int)st.state, st.ticks, app.missed_ticks, app.late_ticks, st.rx_frames,
             st.rx_accepted, drops, st.rx_overflow, st.tx_frames, st.tx_dropped, app.heartbeats,
-            app.port.rx_err_frames, (unsigned)st.error);
+            app.port.rx_err_frames, (int)app.port.state, app.can_changes, (unsigned)st.error);
     fprintf(stderr,
             "legnode %u: drops foreign %" PRIu32 " unknown %" PRIu32 " length %" PRIu32
             " range %" PRIu32 " duplicate %" PRIu32 " stale %" PRIu32 " wrong_state %" PRIu32 "\n",
@@ -396,6 +397,7 @@ int main(int argc, char **argv)
     uint64_t stop_deadline = 0;
     uint64_t next_poll = now;
     node_state_t last_state = NODE_INIT;
+    hal_can_state_t last_can = app.port.state;
     for (;;) {
         struct pollfd pfd[3] = {
             {.fd = app.port.fd, .events = POLLIN},
@@ -459,6 +461,15 @@ int main(int argc, char **argv)
                 if (now >= next_poll) {
                     hal_linux_poll_state(&app.port);
                     next_poll = now + 200000u;
+                }
+                if (app.port.state != last_can) {
+                    app.can_changes++;
+                    if (app.verbose) {
+                        fprintf(stderr, "legnode %u: controller state %d -> %d (tec %u, rec %u)\n",
+                                app.node_id, (int)last_can, (int)app.port.state, app.port.cnt.tec,
+                                app.port.cnt.rec);
+                    }
+                    last_can = app.port.state;
                 }
                 node_status_t st;
                 node_get_status(&app.node, &st);

@@ -1,0 +1,326 @@
+/* legreplay: replays a candump log into one leg node in virtual time and writes the frames the
+ * node sends; --expect compares them with a recording. See sim/legreplay/README.md. */
+#include <errno.h>
+#include <limits.h>
+#include <getopt.h>
+#include <inttypes.h>
+#include <stdint.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "param.h"
+#include "replay_run.h"
+#include "simprofile.h"
+
+#ifndef LEG_VERSION
+#define LEG_VERSION "0"
+#endif
+
+enum { EXIT_DIFFER = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: legreplay --node ID [options] LOG\n"
+            "\n"
+            "Feeds the candump LOG ('-' = stdin) into one leg node in virtual time taken from\n"
+            "the log's timestamps and writes the frames the node sends as a candump log.\n"
+            "Frames the node itself sent in the recording are not fed back (they are what the\n"
+            "replay reproduces).\n"
+            "\n"
+            "  -n, --node ID          node id, 1..127 (required)\n"
+            "  -r, --robot NAME       robot profile giving the leg count (%s)\n"
+            "      --legs N           leg count (default: the profile's, else 4)\n"
+            "      --leg-index I      place of the leg in the gait order (default ID - 1)\n"
+            "      --tick-us US       control tick of the node (default 1000)\n"
+            "      --start S          time on the log's clock at which the node was\n"
+            "                         initialised, seconds (default 0, as in legsim logs)\n"
+            "      --store-bytes N    size of the erased parameter store (default 1024)\n"
+            "  -p, --param NAME=VAL   start from a saved parameter set: the defaults with this\n"
+            "                         node parameter changed (repeatable; names as in\n"
+            "                         firmware/param.h, e.g. thigh=0.25, jmin[0]=-1.5)\n"
+            "  -s, --stamp WHEN       time stamp of the output frames: 'send' (default), the tick\n"
+            "                         at which the node sent the frame, or 'bus', its end of\n"
+            "                         frame on the recorded bus: after the recorded traffic\n"
+            "                         that held the bus first, as hal/sim would have sent it\n"
+            "      --bitrate B        bit rate of the recorded bus for --stamp bus (1000000)\n"
+            "  -o, --output FILE      output log (default: stdout)\n"
+            "  -x, --expect FILE      compare the output with the frames this node sent in FILE\n"
+            "                         and report the first difference with line numbers\n"
+            "  -t, --tolerance S      timing tolerance of the comparison, seconds (default\n"
+            "                         0.01: a recording stamps frames when they leave the\n"
+            "                         bus, --stamp send when the node sends them; with\n"
+            "                         --stamp bus use 0)\n"
+            "      --progress         progress bar on stderr (default: when it is a terminal)\n"
+            "      --no-progress      no progress bar\n"
+            "  -h, --help             this text\n"
+            "  -V, --version          version\n"
+            "\n"
+            "Parameters written over the bus (PARAM_REQ in the log) reach the node as in the\n"
+            "recording. Same input, same options: byte-identical output.\n"
+            "Exit status: 0 done (and equal to --expect); 1 the output differs from --expect;\n"
+            "2 bad usage; 3 input/output error or a bad log line (file:line:column: reason).\n",
+            prof_names());
+}
+
+#define MAX_PARAMS 64
+
+/* Applies NAME=VALUE to v through the node's own checked write; false with a reason. */
+static bool apply_param(param_values_t *v, const char *arg, char *err, size_t len)
+{
+    const char *eq = strchr(arg, '=');
+    if (eq == NULL) {
+        (void)snprintf(err, len, "--param %s: expected NAME=VALUE", arg);
+        return false;
+    }
+    const param_desc_t *d = NULL;
+    for (size_t i = 0; i < param_count(); i++) {
+        const param_desc_t *c = param_at(i);
+        if (strlen(c->name) == (size_t)(eq - arg) &&
+            strncmp(c->name, arg, (size_t)(eq - arg)) == 0) {
+            d = c;
+        }
+    }
+    if (d == NULL) {
+        (void)snprintf(err, len, "--param %s: no such parameter", arg);
+        return false;
+    }
+    proto_param_value_t val;
+    char *end = NULL;
+    errno = 0;
+    if (d->type == PROTO_PTYPE_F32) {
+        val.f32 = strtof(eq + 1, &end);
+    } else if (d->type == PROTO_PTYPE_I32) {
+        long x = strtol(eq + 1, &end, 0);
+        val.i32 = (int32_t)x;
+        errno = (x < INT32_MIN || x > INT32_MAX) ? ERANGE : errno;
+    } else {
+        unsigned long x = strtoul(eq + 1, &end, 0);
+        val.u32 = (uint32_t)x;
+        errno = x > UINT32_MAX || eq[1] == '-' ? ERANGE : errno;
+    }
+    if (end == eq + 1 || *end != '\0' || errno != 0) {
+        (void)snprintf(err, len, "--param %s: bad value", arg);
+        return false;
+    }
+    proto_param_status_t st = param_write(v, d->index, d->type, val, PROTO_STATE_PREOP);
+    if (st != PROTO_PST_OK) {
+        (void)snprintf(err, len, "--param %s: refused by the node's table (status %d)", arg,
+                       (int)st);
+        return false;
+    }
+    return true;
+}
+
+static bool num(const char *s, double lo, double hi, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno != 0 || !isfinite(v) || v < lo || v > hi) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"node", required_argument, NULL, 'n'},        {"robot", required_argument, NULL, 'r'},
+        {"legs", required_argument, NULL, 'L'},        {"leg-index", required_argument, NULL, 'I'},
+        {"tick-us", required_argument, NULL, 'K'},     {"start", required_argument, NULL, 'S'},
+        {"store-bytes", required_argument, NULL, 'B'}, {"output", required_argument, NULL, 'o'},
+        {"param", required_argument, NULL, 'p'},       {"stamp", required_argument, NULL, 's'},
+        {"bitrate", required_argument, NULL, 'R'},     {"expect", required_argument, NULL, 'x'},
+        {"tolerance", required_argument, NULL, 't'},   {"progress", no_argument, NULL, 'P'},
+        {"no-progress", no_argument, NULL, 'Q'},       {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},           {NULL, 0, NULL, 0},
+    };
+    double node = 0, legs = 0, leg_index = -1, tick = 1000, start = 0, store = 1024, tol = 0.01;
+    const char *robot = NULL, *output = NULL, *expect = NULL;
+    int progress = -1;
+    bool bus_stamp = false;
+    double bitrate = 1000000;
+    const char *params[MAX_PARAMS];
+    int n_params = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, "n:r:o:x:t:p:s:hV", opts, NULL)) != -1) {
+        bool ok = true;
+        switch (c) {
+        case 'n':
+            ok = num(optarg, 1, 127, &node) && node == floor(node);
+            break;
+        case 'r':
+            robot = optarg;
+            break;
+        case 'L':
+            ok = num(optarg, 1, PROF_MAX_LEGS, &legs) && legs == floor(legs);
+            break;
+        case 'I':
+            ok = num(optarg, 0, PROF_MAX_LEGS - 1, &leg_index) && leg_index == floor(leg_index);
+            break;
+        case 'K':
+            ok = num(optarg, 100, 20000, &tick) && tick == floor(tick);
+            break;
+        case 'S':
+            ok = num(optarg, 0, 1e10, &start);
+            break;
+        case 'B':
+            ok = num(optarg, 0, 1024, &store) && store == floor(store);
+            break;
+        case 'o':
+            output = optarg;
+            break;
+        case 's':
+            ok = strcmp(optarg, "bus") == 0 || strcmp(optarg, "send") == 0;
+            bus_stamp = strcmp(optarg, "bus") == 0;
+            break;
+        case 'R':
+            ok = num(optarg, 10000, 1000000, &bitrate) && bitrate == floor(bitrate);
+            break;
+        case 'p':
+            ok = n_params < MAX_PARAMS;
+            if (ok) {
+                params[n_params++] = optarg;
+            }
+            break;
+        case 'x':
+            expect = optarg;
+            break;
+        case 't':
+            ok = num(optarg, 0, 1000, &tol);
+            break;
+        case 'P':
+            progress = 1;
+            break;
+        case 'Q':
+            progress = 0;
+            break;
+        case 'h':
+            usage(stdout);
+            return 0;
+        case 'V':
+            printf("legreplay (legnode) %s\n", LEG_VERSION);
+            return 0;
+        default:
+            usage(stderr);
+            return EXIT_USAGE;
+        }
+        if (!ok) {
+            fprintf(stderr, "legreplay: bad value '%s'\n", optarg);
+            return EXIT_USAGE;
+        }
+    }
+    if (node == 0 || argc - optind != 1) {
+        fprintf(stderr, "legreplay: give --node ID and one LOG (see --help)\n");
+        return EXIT_USAGE;
+    }
+    if (legs == 0) {
+        prof_t p;
+        if (robot != NULL && !prof_build(&p, robot, 0, 0)) {
+            fprintf(stderr, "legreplay: unknown robot '%s' (%s)\n", robot, prof_names());
+            return EXIT_USAGE;
+        }
+        legs = robot != NULL ? p.n_legs : 4;
+    }
+    if (leg_index < 0) {
+        leg_index = node - 1;
+    }
+    if (leg_index >= legs) {
+        fprintf(stderr, "legreplay: leg index %g is not below the leg count %g\n", leg_index, legs);
+        return EXIT_USAGE;
+    }
+    const char *in_name = argv[optind];
+    FILE *in = strcmp(in_name, "-") == 0 ? stdin : fopen(in_name, "r");
+    if (in == NULL) {
+        fprintf(stderr, "legreplay: %s: %s\n", in_name, strerror(errno));
+        return EXIT_IO;
+    }
+    rr_opts_t o;
+    rr_opts_default(&o, (uint8_t)node, (uint8_t)legs);
+    o.leg_index = (uint8_t)leg_index;
+    o.tick_us = (uint32_t)tick;
+    o.start_ns = (uint64_t)llround(start * 1e9);
+    o.store_bytes = (size_t)store;
+    o.bus_stamp = bus_stamp;
+    o.bitrate = (uint32_t)bitrate;
+    o.progress = progress < 0 ? isatty(STDERR_FILENO) != 0 : progress == 1;
+    static uint8_t image[1024];
+    if (n_params > 0) {
+        param_values_t v;
+        param_defaults(&v, o.node_id, o.leg_index, o.leg_count, o.tick_us);
+        char err[256];
+        for (int i = 0; i < n_params; i++) {
+            if (!apply_param(&v, params[i], err, sizeof err)) {
+                fprintf(stderr, "legreplay: %s\n", err);
+                return EXIT_USAGE;
+            }
+        }
+        size_t len = param_image_build(&v, image, sizeof image);
+        if (len == 0 || len > o.store_bytes) {
+            fprintf(stderr, "legreplay: the parameter image does not fit a %zu-byte store\n",
+                    o.store_bytes);
+            return EXIT_USAGE;
+        }
+        o.store_image = image;
+        o.store_image_len = len;
+    }
+    struct stat sb;
+    if (fstat(fileno(in), &sb) == 0 && S_ISREG(sb.st_mode)) {
+        o.total_bytes = (uint64_t)sb.st_size;
+    }
+    /* with --expect and no --output the output goes to a temporary file to compare */
+    FILE *out = NULL;
+    if (output != NULL) {
+        out = fopen(output, expect != NULL ? "w+" : "w");
+    } else if (expect != NULL) {
+        out = tmpfile();
+    } else {
+        out = stdout;
+    }
+    if (out == NULL) {
+        fprintf(stderr, "legreplay: %s: %s\n", output != NULL ? output : "temporary file",
+                strerror(errno));
+        return EXIT_IO;
+    }
+    static char outbuf[1 << 16];
+    (void)setvbuf(out, outbuf, _IOFBF, sizeof outbuf);
+    rr_stats_t st;
+    int rc = rr_run(&o, in, in_name, out, &st);
+    if (in != stdin) {
+        (void)fclose(in);
+    }
+    if (rc != 0) {
+        fprintf(stderr, "legreplay: %s\n", st.err);
+        return EXIT_IO;
+    }
+    int status = 0;
+    if (expect != NULL) {
+        FILE *ex = fopen(expect, "r");
+        if (ex == NULL) {
+            fprintf(stderr, "legreplay: %s: %s\n", expect, strerror(errno));
+            return EXIT_IO;
+        }
+        rewind(out);
+        char msg[1024];
+        int cr = rr_compare(ex, expect, out, output != NULL ? output : "(replay output)",
+                            (uint8_t)node, (uint64_t)llround(tol * 1e9), msg, sizeof msg);
+        (void)fclose(ex);
+        if (cr == 0) {
+            fprintf(stderr, "legreplay: %s\n", msg);
+        } else {
+            fprintf(stderr, "legreplay: %s\n", msg);
+            status = cr < 0 ? EXIT_IO : EXIT_DIFFER;
+        }
+    }
+    if (out != stdout && fclose(out) != 0) {
+        fprintf(stderr, "legreplay: writing the output failed: %s\n", strerror(errno));
+        return EXIT_IO;
+    }
+    return status;
+}

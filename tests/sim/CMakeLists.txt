@@ -1,0 +1,24 @@
+# Simulator, replay and plot tests (labels property, replay, bench).
+if(TARGET legsimcommon)
+  leg_add_test(test_sim_scenario LABELS property SOURCES test_sim_scenario.c LIBS legsimcommon)
+  leg_add_test(test_sim_world LABELS property SOURCES test_sim_world.c LIBS legsimcommon)
+  leg_add_test(test_sim_plot LABELS property SOURCES test_sim_plot.c LIBS legsimcommon)
+endif()
+if(TARGET leghal_replay)
+  leg_add_test(test_replay_port LABELS replay SOURCES test_replay_port.c LIBS leghal_replay)
+endif()
+if(TARGET legsimcore AND TARGET legreplaycore)
+  leg_add_test(test_sim_gaits LABELS property SOURCES test_sim_gaits.c sim_test_util.c
+               LIBS legsimcore TIMEOUT 600)
+  leg_add_test(test_sim_replay LABELS replay SOURCES test_sim_replay.c sim_test_util.c
+               LIBS legsimcore legreplaycore TIMEOUT 600)
+  leg_add_test(bench_sim_replay LABELS bench SOURCES bench_sim_replay.c sim_test_util.c
+               LIBS legsimcore legreplaycore TIMEOUT 600)
+endif()
+if(TARGET legsim AND TARGET legreplay AND TARGET gaitplot)
+  leg_add_test(test_sim_cli LABELS property SOURCES test_sim_cli.c
+               ARGS $<TARGET_FILE:legsim> $<TARGET_FILE:legreplay> $<TARGET_FILE:gaitplot>
+                    ${PROJECT_SOURCE_DIR}/sim/legsim/scenarios
+               TIMEOUT 300)
+  target_compile_definitions(test_sim_cli PRIVATE _POSIX_C_SOURCE=200809L)
+endif()

@@ -1,0 +1,46 @@
+# The register-free parts of the STM32G4 port (bit timing, filters, servo map, parameter
+# store), tested on the host and, being pure C, on the Cortex-M4F under qemu as well.
+set(G4 ${PROJECT_SOURCE_DIR}/hal/stm32g4)
+foreach(t IN ITEMS fdcan_config servo_map pstore)
+  leg_add_test(test_g4_${t} TARGET LABELS unit SOURCES test_g4_${t}.c ${G4}/${t}.c
+               LIBS leghal legproto)
+  target_include_directories(test_g4_${t} PRIVATE ${G4})
+  if(NOT CMAKE_CROSSCOMPILING)
+    target_link_libraries(test_g4_${t} PRIVATE m)
+  endif()
+endforeach()
+
+# The FDCAN driver itself against a register model (G4_FAKE_REGS routes every register access
+# through the test), on the host and on the target.
+leg_add_test(test_g4_fdcan_driver TARGET LABELS unit SOURCES test_g4_fdcan_driver.c
+             ${G4}/fdcan.c ${G4}/fdcan_config.c LIBS leghal legproto)
+target_include_directories(test_g4_fdcan_driver PRIVATE ${G4})
+target_compile_definitions(test_g4_fdcan_driver PRIVATE G4_FAKE_REGS=1)
+leg_add_test(test_g4_servo_driver TARGET LABELS unit SOURCES test_g4_servo_driver.c
+             ${G4}/servo.c ${G4}/servo_map.c LIBS leghal legproto)
+target_include_directories(test_g4_servo_driver PRIVATE ${G4})
+target_compile_definitions(test_g4_servo_driver PRIVATE G4_FAKE_REGS=1)
+if(NOT CMAKE_CROSSCOMPILING)
+  target_link_libraries(test_g4_servo_driver PRIVATE m)
+endif()
+leg_add_test(test_g4_flash_driver TARGET LABELS unit SOURCES test_g4_flash_driver.c
+             ${G4}/flash.c ${G4}/pstore.c LIBS leghal legproto)
+target_include_directories(test_g4_flash_driver PRIVATE ${G4})
+target_compile_definitions(test_g4_flash_driver PRIVATE G4_FAKE_REGS=1 LEG_G4_FLASH_KB=128u)
+leg_add_test(test_g4_clock_driver TARGET LABELS unit SOURCES test_g4_clock_driver.c
+             ${G4}/clock.c LIBS leghal legproto)
+target_include_directories(test_g4_clock_driver PRIVATE ${G4})
+target_compile_definitions(test_g4_clock_driver PRIVATE G4_FAKE_REGS=1 LEG_G4_HSE_HZ=24000000u)
+
+# The node image's size report and budget check (the post-build step runs it too), and proof
+# that the check can fail: the same image against a 4 KiB / 1 KiB budget.
+if(CMAKE_CROSSCOMPILING AND TARGET leg_node_stm32g4)
+  set(check ${PROJECT_SOURCE_DIR}/hal/stm32g4/check-image)
+  add_test(NAME stm32g4.image-budget COMMAND ${check} $<TARGET_FILE:leg_node_stm32g4>
+                                             ${LEG_G4_FLASH_BUDGET} ${LEG_G4_RAM_BUDGET})
+  add_test(NAME stm32g4.image-budget-catches-overflow
+           COMMAND ${check} $<TARGET_FILE:leg_node_stm32g4> 4096 1024)
+  set_tests_properties(stm32g4.image-budget-catches-overflow PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(stm32g4.image-budget stm32g4.image-budget-catches-overflow
+                       PROPERTIES LABELS target)
+endif()

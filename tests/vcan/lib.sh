@@ -114,14 +114,22 @@ show_summaries() {
   while [ "$i" -le "$1" ]; do grep -h 'summary\|drops\|latency' "node$i.err"; i=$((i + 1)); done
 }
 
-# Wait until every node 1..N reports WALKING in LOG (polls the live candump log):
+# Wait until every node 1..N reports WALKING in LOG (polls the live candump log), at most
+# SECS of wall time. A node accepts START only with a fresh clock; on a starved machine
+# (the VM) it can miss the gait master's STARTs, so every 3 s of waiting the operator's
+# `legctl start all` is sent again (a node already running ignores it).
 # wait_walking LOG N SECS
 wait_walking() {
-  local tries=0
-  while [ "$tries" -lt $(($3 * 2)) ]; do
+  local end next
+  end=$(($(date +%s) + $3))
+  next=$(($(date +%s) + 3))
+  while [ "$(date +%s)" -lt "$end" ]; do
     vcancheck walking "$1" "$(node_list "$2")" >/dev/null 2>&1 && return 0
+    if [ "$(date +%s)" -ge "$next" ]; then
+      legctl -i "$IF" start all >/dev/null 2>&1
+      next=$(($(date +%s) + 3))
+    fi
     sleep 0.5
-    tries=$((tries + 1))
   done
   vcancheck walking "$1" "$(node_list "$2")"
   return 1

@@ -32,53 +32,97 @@ const char *proto_status_name(proto_status_t st)
     return "unknown status";
 }
 
-static uint64_t bits_mask(uint8_t len)
+/* The 64 data bits of a frame as two 32-bit halves. Every signal is 1..32 bits wide, so it
+ * touches at most two halves; on a Cortex-M4 this avoids 64-bit shifts and masks (several
+ * instructions each) in the per-frame loops while giving the very same bits. */
+typedef struct frame_bits {
+    uint32_t lo; /* bytes 0..3, little-endian */
+    uint32_t hi; /* bytes 4..7 */
+} frame_bits_t;
+
+/* True for the signal shapes the engine handles (the table's rule: 1..32 bits inside 8 bytes). */
+static bool shape_ok(const proto_signal_desc_t *s)
 {
-    return len >= 64u ? ~(uint64_t)0 : (((uint64_t)1 << len) - 1u);
+    return s->bit_len >= 1u && s->bit_len <= 32u && (unsigned)s->start_bit + s->bit_len <= 64u;
 }
 
-static uint64_t load_le(const uint8_t *data, uint8_t len)
+static uint32_t mask32(uint8_t len)
 {
-    uint64_t v = 0;
-    for (uint8_t i = 0; i < len && i < 8u; i++) {
-        v |= (uint64_t)data[i] << (8u * i);
-    }
-    return v;
+    return len >= 32u ? 0xFFFFFFFFu : ((1u << len) - 1u);
 }
 
-static void store_le(uint64_t v, uint8_t *data, uint8_t len)
+static uint32_t le32(const uint8_t *p)
 {
-    for (uint8_t i = 0; i < len && i < 8u; i++) {
-        data[i] = (uint8_t)(v >> (8u * i));
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+
+static frame_bits_t load_bits(const uint8_t *data, uint8_t len)
+{
+    uint8_t b[8] = {0};
+    memcpy(b, data, len < 8u ? len : 8u);
+    frame_bits_t w = {le32(b), le32(b + 4)};
+    return w;
+}
+
+static void store_bits(frame_bits_t w, uint8_t *data, uint8_t len)
+{
+    uint8_t b[8];
+    for (unsigned i = 0; i < 4u; i++) {
+        b[i] = (uint8_t)(w.lo >> (8u * i));
+        b[4u + i] = (uint8_t)(w.hi >> (8u * i));
+    }
+    memcpy(data, b, len < 8u ? len : 8u);
+}
+
+/* ORs u (already masked to the signal's width) into the bits at start. */
+static void put_field(frame_bits_t *w, uint32_t u, uint8_t start)
+{
+    if (start >= 32u) {
+        w->hi |= u << (start - 32u);
+    } else {
+        w->lo |= u << start;
+        if (start > 0u) {
+            w->hi |= u >> (32u - start); /* the part that crosses into byte 4 (often none) */
+        }
     }
 }
 
-static uint64_t used_bits(const proto_msg_desc_t *d)
+static uint32_t get_field(const frame_bits_t *w, uint8_t start, uint8_t len)
 {
-    uint64_t m = 0;
-    for (uint8_t i = 0; i < d->signal_count; i++) {
-        m |= bits_mask(d->signals[i].bit_len) << d->signals[i].start_bit;
+    uint32_t u;
+    if (start >= 32u) {
+        u = w->hi >> (start - 32u);
+    } else {
+        u = w->lo >> start;
+        if (start > 0u) {
+            u |= w->hi << (32u - start);
+        }
     }
-    return m;
+    return u & mask32(len);
 }
 
-static int64_t extract(const proto_signal_desc_t *s, uint64_t word)
+static int64_t extract(const proto_signal_desc_t *s, const frame_bits_t *w)
 {
-    uint64_t u = (word >> s->start_bit) & bits_mask(s->bit_len);
-    if (s->is_signed && s->bit_len < 64u && (u >> (s->bit_len - 1u)) != 0u) {
-        u |= ~bits_mask(s->bit_len); /* sign-extend */
+    uint32_t u = get_field(w, s->start_bit, s->bit_len);
+    if (!s->is_signed) {
+        return (int64_t)u;
     }
-    int64_t r;
+    if (s->bit_len < 32u && (u >> (s->bit_len - 1u)) != 0u) {
+        u |= ~mask32(s->bit_len); /* sign-extend */
+    }
+    int32_t r;
     memcpy(&r, &u, sizeof r); /* two's complement reinterpretation */
     return r;
 }
 
 int64_t proto_signal_raw(const proto_signal_desc_t *s, const uint8_t *data, uint8_t len)
 {
-    if (s == NULL || data == NULL || (unsigned)s->start_bit + s->bit_len > 8u * len) {
+    if (s == NULL || data == NULL || !shape_ok(s) ||
+        (unsigned)s->start_bit + s->bit_len > 8u * len) {
         return 0;
     }
-    return extract(s, load_le(data, len));
+    frame_bits_t w = load_bits(data, len);
+    return extract(s, &w);
 }
 
 float proto_signal_phys(const proto_signal_desc_t *s, int64_t raw)
@@ -185,23 +229,26 @@ proto_status_t proto_pack_desc(const proto_msg_desc_t *d, uint8_t node, const vo
     if (!node_allowed(d->nodes, node)) {
         return PROTO_E_NODE;
     }
-    uint64_t word = 0;
+    frame_bits_t word = {0u, 0u};
     for (uint8_t i = 0; i < d->signal_count; i++) {
         const proto_signal_desc_t *s = &d->signals[i];
+        if (!shape_ok(s)) {
+            return PROTO_E_RANGE;
+        }
         int64_t raw = 0;
         proto_status_t st = field_to_raw(s, (const uint8_t *)msg, &raw);
         if (st != PROTO_OK) {
             return st;
         }
-        uint64_t u;
-        memcpy(&u, &raw, sizeof u);
-        word |= (u & bits_mask(s->bit_len)) << s->start_bit;
+        /* the low 32 bits of the two's complement value hold the whole field */
+        put_field(&word, (uint32_t)((uint64_t)raw & 0xFFFFFFFFu) & mask32(s->bit_len),
+                  s->start_bit);
     }
     proto_frame_t f;
     memset(&f, 0, sizeof f);
     f.id = PROTO_ID(d->fc, node);
     f.len = d->dlc;
-    store_le(word, f.data, d->dlc);
+    store_bits(word, f.data, d->dlc);
     *out = f;
     return PROTO_OK;
 }
@@ -223,21 +270,35 @@ proto_status_t proto_unpack_desc(const proto_msg_desc_t *d, const proto_frame_t 
     if (f->len != d->dlc) {
         return PROTO_E_LENGTH;
     }
-    uint64_t word = load_le(f->data, f->len);
-    if ((word & ~used_bits(d)) != 0u) {
-        return PROTO_E_RESERVED;
+    if (d->struct_size > sizeof(proto_msg_t)) {
+        return PROTO_E_RANGE;
     }
-    for (uint8_t i = 0; i < d->signal_count; i++) {
-        int64_t raw = extract(&d->signals[i], word);
-        if (raw < d->signals[i].raw_min || raw > d->signals[i].raw_max) {
-            return PROTO_E_RANGE;
-        }
-    }
-    /* every check passed: only now is the caller's struct written */
+    /* One pass decodes into a scratch copy and collects the bits the signals use; the
+     * caller's struct is written only when every check passed. A set reserved bit wins over
+     * an out-of-range signal (the order the checks are documented in). */
+    frame_bits_t word = load_bits(f->data, f->len);
+    frame_bits_t used = {0u, 0u};
+    bool range_ok = true;
     uint8_t tmp[sizeof(proto_msg_t)];
     memset(tmp, 0, sizeof tmp);
     for (uint8_t i = 0; i < d->signal_count; i++) {
-        raw_to_field(&d->signals[i], extract(&d->signals[i], word), tmp);
+        const proto_signal_desc_t *s = &d->signals[i];
+        if (!shape_ok(s)) {
+            return PROTO_E_RANGE; /* not a signal of a valid table: nothing to decode */
+        }
+        put_field(&used, mask32(s->bit_len), s->start_bit);
+        int64_t raw = extract(s, &word);
+        if (raw < s->raw_min || raw > s->raw_max) {
+            range_ok = false;
+        } else {
+            raw_to_field(s, raw, tmp);
+        }
+    }
+    if ((word.lo & ~used.lo) != 0u || (word.hi & ~used.hi) != 0u) {
+        return PROTO_E_RESERVED;
+    }
+    if (!range_ok) {
+        return PROTO_E_RANGE;
     }
     memcpy(msg, tmp, d->struct_size);
     return PROTO_OK;

@@ -65,6 +65,18 @@ static const param_desc_t table[] = {
     PF(0x0070, PARAM_PREOP, duty, 0.0f, 0.95f),
     PU(0x0071, PARAM_PREOP, waves, 1u, 8u),
     PF(0x0072, PARAM_ANY, step_height, 0.0f, 0.5f),
+    PU(0x0080, PARAM_PREOP, servo_min_us[0], 500u, 2500u),
+    PU(0x0081, PARAM_PREOP, servo_min_us[1], 500u, 2500u),
+    PU(0x0082, PARAM_PREOP, servo_min_us[2], 500u, 2500u),
+    PU(0x0083, PARAM_PREOP, servo_max_us[0], 500u, 2500u),
+    PU(0x0084, PARAM_PREOP, servo_max_us[1], 500u, 2500u),
+    PU(0x0085, PARAM_PREOP, servo_max_us[2], 500u, 2500u),
+    PF(0x0086, PARAM_PREOP, servo_min_rad[0], -3.1416f, 3.1416f),
+    PF(0x0087, PARAM_PREOP, servo_min_rad[1], -3.1416f, 3.1416f),
+    PF(0x0088, PARAM_PREOP, servo_min_rad[2], -3.1416f, 3.1416f),
+    PF(0x0089, PARAM_PREOP, servo_max_rad[0], -3.1416f, 3.1416f),
+    PF(0x008A, PARAM_PREOP, servo_max_rad[1], -3.1416f, 3.1416f),
+    PF(0x008B, PARAM_PREOP, servo_max_rad[2], -3.1416f, 3.1416f),
 };
 
 #define PARAM_N (sizeof(table) / sizeof(table[0]))
@@ -77,6 +89,11 @@ size_t param_count(void)
 const param_desc_t *param_at(size_t i)
 {
     return i < PARAM_N ? &table[i] : NULL;
+}
+
+bool param_is_servo_cal(uint16_t index)
+{
+    return index >= 0x0080u && index <= 0x008Bu;
 }
 
 const param_desc_t *param_find(uint16_t index)
@@ -140,6 +157,14 @@ void param_defaults(param_values_t *v, uint8_t node_id, uint8_t leg_index, uint8
     v->duty = 0.0f;
     v->waves = 1u;
     v->step_height = 0.05f;
+    for (unsigned j = 0; j < 3u; j++) {
+        /* The common hobby-servo convention: 1500 us centre, -90..+90 degrees over
+         * 1000..2000 us (the same as the ports' own default). */
+        v->servo_min_us[j] = 1000u;
+        v->servo_max_us[j] = 2000u;
+        v->servo_min_rad[j] = -1.5707964f;
+        v->servo_max_rad[j] = 1.5707964f;
+    }
 }
 
 static proto_param_value_t get(const param_values_t *v, const param_desc_t *d)
@@ -173,6 +198,11 @@ static bool rules_hold(const param_values_t *v)
     }
     for (unsigned j = 0; j < 3u; j++) {
         if (!(v->jmin[j] < v->jmax[j])) {
+            return false;
+        }
+        /* a servo map needs two distinct pulses and a non-empty angle range */
+        if (v->servo_min_us[j] == v->servo_max_us[j] ||
+            !(v->servo_min_rad[j] < v->servo_max_rad[j])) {
             return false;
         }
     }

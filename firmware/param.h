@@ -56,9 +56,22 @@ typedef struct param_values {
     float duty;              /* 0x0070 duty factor override, 0 = the gait's default */
     uint32_t waves;          /* 0x0071 waves for caterpillar/centipede */
     float step_height;       /* 0x0072 m: default step height until MOTION says otherwise */
+    /* Pulse calibration of the joints' PWM (hobby servo) outputs, used by ports that have
+     * them: a linear map of [servo_min_rad, servo_max_rad] onto [servo_min_us, servo_max_us].
+     * Written in PREOP with the outputs disabled only (see firmware/README.md). */
+    uint32_t servo_min_us[3]; /* 0x0080..0x0082 us: pulse at servo_min_rad (500..2500) */
+    uint32_t servo_max_us[3]; /* 0x0083..0x0085 us: pulse at servo_max_rad; != min (reverses
+                                 the servo when below it) */
+    float servo_min_rad[3];   /* 0x0086..0x0088 rad: angle that gets servo_min_us */
+    float servo_max_rad[3];   /* 0x0089..0x008B rad: angle that gets servo_max_us; > min */
 } param_values_t;
 
-#define PARAM_VERSION 1u
+/* 2: the servo calibration (0x0080..0x008B) was added; a version 1 store image no longer
+ * loads (its length and version differ) and the node falls back to the defaults. */
+#define PARAM_VERSION 2u
+
+/* True for the indices of the servo calibration (0x0080..0x008B). */
+bool param_is_servo_cal(uint16_t index);
 
 /* One row of the table. */
 typedef struct param_desc {

@@ -69,6 +69,16 @@ typedef struct hal_joint_feedback {
     uint8_t flags[HAL_JOINTS]; /* HAL_JOINT_FB_* */
 } hal_joint_feedback_t;
 
+/* Pulse calibration of one joint's PWM output (hobby servo): a linear map of the angle range
+ * [min_rad, max_rad] onto the pulse widths [min_us, max_us] (min_us > max_us reverses the
+ * servo). The node takes it from its parameters 0x0080..0x008B. */
+typedef struct hal_servo_cal {
+    float min_rad;   /* joint angle (IK convention) that gets min_us */
+    float max_rad;   /* joint angle that gets max_us; > min_rad */
+    uint16_t min_us; /* pulse width, microseconds */
+    uint16_t max_us; /* != min_us */
+} hal_servo_cal_t;
+
 /* ---- the ops table -------------------------------------------------------------------- */
 
 /* One port = one table; every entry gets the port's context pointer first. Entries marked
@@ -119,6 +129,13 @@ typedef struct hal_ops {
     int (*watchdog_start)(void *ctx, uint32_t timeout_ms);
     /* Feeds the watchdog. Optional. */
     void (*watchdog_kick)(void *ctx);
+
+    /* Replaces the pulse calibration of all three joint outputs at once. HAL_EINVAL when the
+     * port cannot emit one of them: then nothing changes. The node calls it from node_init,
+     * after a RESET and after a calibration parameter changed, and only while the joint
+     * outputs are disabled (a new map would move an energised servo). Optional: NULL for
+     * ports without PWM servos (the parameters are then only stored). */
+    int (*joint_set_cal)(void *ctx, const hal_servo_cal_t cal[HAL_JOINTS]);
 } hal_ops_t;
 
 /* A node's handle on its hardware. */

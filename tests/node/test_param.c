@@ -116,6 +116,62 @@ static void write_paths_refused(void **state)
     assert_int_equal(param_read(&V, 0x0099, &type, &out), PROTO_PST_UNKNOWN_INDEX);
 }
 
+/* The servo calibration: each pulse 500..2500 us, the two pulses of a joint distinct, its
+ * angle range non-empty; defaults 1000..2000 us over -90..+90 degrees. */
+static void servo_calibration_checked(void **state)
+{
+    (void)state;
+    fresh();
+    for (unsigned j = 0; j < 3u; j++) {
+        assert_int_equal(V.servo_min_us[j], 1000u);
+        assert_int_equal(V.servo_max_us[j], 2000u);
+        assert_float_equal(V.servo_min_rad[j], -1.5707964f, 0.0f);
+        assert_float_equal(V.servo_max_rad[j], 1.5707964f, 0.0f);
+        assert_true(param_is_servo_cal((uint16_t)(0x0080u + j)));
+        assert_true(param_is_servo_cal((uint16_t)(0x0089u + j)));
+    }
+    assert_false(param_is_servo_cal(0x007Fu));
+    assert_false(param_is_servo_cal(0x008Cu));
+    proto_param_value_t u;
+    proto_param_value_t f;
+    u.u32 = 499u;
+    refused(0x0080, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    u.u32 = 2501u;
+    refused(0x0085, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    u.u32 = 2000u; /* min pulse = max pulse: no map */
+    refused(0x0081, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    f.f32 = 1.5707964f; /* empty angle range */
+    refused(0x0086, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    f.f32 = -2.0f; /* max below min */
+    refused(0x008B, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    f.f32 = 3.2f;
+    refused(0x0089, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_OUT_OF_RANGE);
+    f.f32 = NAN;
+    refused(0x0087, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_NOT_FINITE);
+    refused(0x0080, PROTO_PTYPE_F32, f, PROTO_STATE_PREOP, PROTO_PST_WRONG_TYPE);
+    u.u32 = 1100u;
+    refused(0x0080, PROTO_PTYPE_U32, u, PROTO_STATE_WALKING, PROTO_PST_WRONG_STATE);
+    refused(0x0080, PROTO_PTYPE_U32, u, PROTO_STATE_STANDING, PROTO_PST_WRONG_STATE);
+    /* A reversed servo: max below min is fine (written in an order that keeps them apart). */
+    u.u32 = 900u;
+    assert_int_equal(param_write(&V, 0x0083, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP), PROTO_PST_OK);
+    u.u32 = 2100u;
+    assert_int_equal(param_write(&V, 0x0080, PROTO_PTYPE_U32, u, PROTO_STATE_PREOP), PROTO_PST_OK);
+    assert_int_equal(V.servo_min_us[0], 2100u);
+    assert_int_equal(V.servo_max_us[0], 900u);
+    assert_true(param_valid(&V));
+    /* A store image whose calibration breaks the rule does not load. */
+    static uint8_t img[512];
+    param_values_t bad = V;
+    bad.servo_max_us[2] = bad.servo_min_us[2];
+    size_t n = param_image_build(&bad, img, sizeof img);
+    param_values_t d;
+    param_defaults(&d, 3, 1, 4, 1000u);
+    param_values_t d0 = d;
+    assert_int_equal(param_image_load(&d, img, n), PARAM_LOAD_CORRUPT);
+    assert_memory_equal(&d, &d0, sizeof d);
+}
+
 static void store_image_round_trip_and_corruption(void **state)
 {
     (void)state;
@@ -166,6 +222,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(defaults_are_valid),
         cmocka_unit_test(write_paths_refused),
+        cmocka_unit_test(servo_calibration_checked),
         cmocka_unit_test(store_image_round_trip_and_corruption),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

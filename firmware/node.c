@@ -39,6 +39,7 @@ static void drop(node_t *n, node_rx_drop_t why)
 
 static void send(node_t *n, const proto_frame_t *f)
 {
+    n->tick_tx++;
     int rc = n->hal.ops->can_send(n->hal.ctx, f);
     if (rc == HAL_OK) {
         n->st.tx_frames++;
@@ -47,10 +48,41 @@ static void send(node_t *n, const proto_frame_t *f)
     }
 }
 
+static bool outputs_on(const node_t *n)
+{
+    return (n->st.flags & NODE_FLAG_OUTPUTS_ON) != 0u;
+}
+
+/* Hands the servo calibration parameters to the port (call only with the outputs off).
+ * HAL_OK clears cal_pending; a refusal leaves it set, so the outputs are never enabled with
+ * a calibration the port did not take. */
+static int push_cal(node_t *n)
+{
+    int rc = HAL_OK;
+    if (n->hal.ops->joint_set_cal != NULL) {
+        hal_servo_cal_t c[HAL_JOINTS];
+        for (unsigned j = 0; j < HAL_JOINTS; j++) {
+            c[j].min_rad = n->p.servo_min_rad[j];
+            c[j].max_rad = n->p.servo_max_rad[j];
+            c[j].min_us = (uint16_t)n->p.servo_min_us[j]; /* 500..2500 by the table */
+            c[j].max_us = (uint16_t)n->p.servo_max_us[j];
+        }
+        rc = n->hal.ops->joint_set_cal(n->hal.ctx, c);
+    }
+    if (rc == HAL_OK) {
+        n->cal_pending = false;
+    }
+    return rc;
+}
+
 static void outputs(node_t *n, bool on)
 {
-    bool is_on = (n->st.flags & NODE_FLAG_OUTPUTS_ON) != 0u;
+    bool is_on = outputs_on(n);
     if (on == is_on) {
+        return;
+    }
+    if (on && n->cal_pending && push_cal(n) != HAL_OK) {
+        n->err_latched |= NODE_ERR_CONFIG; /* stays off: the port refused the calibration */
         return;
     }
     if (n->hal.ops->joint_enable != NULL && n->hal.ops->joint_enable(n->hal.ctx, on) != HAL_OK &&
@@ -117,6 +149,7 @@ static void apply_params(node_t *n)
     c.latency_s = n->p.latency_us * 1e-6f;
     c.resync_us = n->p.clock_safe_ms * 1000u / 4u;
     n->clk.cfg = c;
+    n->gait_ok = 0xFFu; /* leg count or waves may have changed */
     if (n->hal.ops->can_set_filters != NULL) {
         uint32_t id = n->cfg.node_id;
         hal_can_filter_t f[6] = {
@@ -129,6 +162,14 @@ static void apply_params(node_t *n)
         };
         (void)n->hal.ops->can_set_filters(n->hal.ctx, f, n->p.rx_filter ? 6u : 0u);
     }
+}
+
+/* First deadline of a telemetry stream: node id mod period (ms) staggers the legs, `slot`
+ * ticks separate one node's streams. */
+static uint64_t first_due(const node_t *n, uint32_t period_ms, unsigned slot)
+{
+    uint32_t off_ms = period_ms > 0u ? n->cfg.node_id % period_ms : 0u;
+    return n->now_us + (uint64_t)off_ms * 1000u + (uint64_t)slot * n->p.tick_us;
 }
 
 static void boot(node_t *n)
@@ -155,17 +196,24 @@ static void boot(node_t *n)
     if (!node_leg_setup(&n->leg, &n->p)) {
         n->err_latched |= NODE_ERR_CONFIG;
     }
+    /* The outputs are off here (node_init, or RESET turned them off). */
+    n->cal_pending = true;
+    if (push_cal(n) != HAL_OK) {
+        n->err_latched |= NODE_ERR_CONFIG;
+    }
     n->have_motion = false;
     n->clock_good_run = 0;
     n->st.ladder = NODE_LADDER_TRACKING;
     if (n->hal.ops->watchdog_start != NULL) {
         (void)n->hal.ops->watchdog_start(n->hal.ctx, 100u);
     }
-    /* Telemetry is staggered by node id so that legs do not all send in the same tick. */
-    uint64_t stagger = (uint64_t)n->cfg.node_id * 1000u;
-    n->next_hb_us = n->now_us + stagger % ((uint64_t)n->p.heartbeat_ms * 1000u + 1u);
-    n->next_ls_us = n->now_us + stagger % ((uint64_t)n->p.leg_state_ms * 1000u + 1u);
-    n->next_foot_us = n->now_us + stagger % ((uint64_t)n->p.foot_ms * 1000u + 1u);
+    /* Telemetry: staggered by node id so that legs do not all send in the same tick, and the
+     * three streams of one node start a tick apart. With the default 1 kHz tick and periods
+     * (20, 50, 100 ms) they then never fall due in the same tick, whatever the node id (see
+     * telemetry() for what happens when they do). */
+    n->next_ls_us = first_due(n, n->p.leg_state_ms, 0u);
+    n->next_foot_us = first_due(n, n->p.foot_ms, 1u);
+    n->next_hb_us = first_due(n, n->p.heartbeat_ms, 2u);
 }
 
 /* ---- API -------------------------------------------------------------------------------- */
@@ -321,6 +369,26 @@ static uint8_t save_store(node_t *n)
     return PROTO_PST_OK;
 }
 
+/* param_write, plus the servo calibration: written only while the outputs are off
+ * (WRONG_STATE otherwise) and handed to the port at once; a calibration the port refuses is
+ * undone and answered OUT_OF_RANGE. */
+static proto_param_status_t write_param(node_t *n, const proto_param_req_t *rq, uint8_t state)
+{
+    bool cal = param_is_servo_cal(rq->index);
+    if (cal && outputs_on(n)) {
+        return PROTO_PST_WRONG_STATE;
+    }
+    uint8_t type = 0;
+    proto_param_value_t old = {.u32 = 0u};
+    (void)param_read(&n->p, rq->index, &type, &old);
+    proto_param_status_t st = param_write(&n->p, rq->index, rq->type, rq->value, state);
+    if (st == PROTO_PST_OK && cal && push_cal(n) != HAL_OK) {
+        (void)param_write(&n->p, rq->index, type, old, state); /* the old value was valid */
+        st = PROTO_PST_OUT_OF_RANGE;
+    }
+    return st;
+}
+
 static void param_service(node_t *n, const proto_param_req_t *rq)
 {
     proto_param_resp_t rs;
@@ -335,7 +403,7 @@ static void param_service(node_t *n, const proto_param_req_t *rq)
         rs.status = (uint8_t)param_read(&n->p, rq->index, &rs.type, &rs.value);
         break;
     case PROTO_PARAM_WRITE:
-        rs.status = (uint8_t)param_write(&n->p, rq->index, rq->type, rq->value, state);
+        rs.status = (uint8_t)write_param(n, rq, state);
         if (rs.status == PROTO_PST_OK) {
             (void)param_read(&n->p, rq->index, &rs.type, &rs.value);
             apply_params(n);
@@ -360,6 +428,12 @@ static void param_service(node_t *n, const proto_param_req_t *rq)
             param_defaults(&n->p, n->cfg.node_id, n->cfg.leg_index, n->cfg.leg_count,
                            n->cfg.tick_us);
             apply_params(n);
+            /* The default calibration reaches the port now when the outputs are off, else
+             * at the next RESET (outputs() also hands it over before any enable). */
+            n->cal_pending = true;
+            if (!outputs_on(n) && push_cal(n) != HAL_OK) {
+                n->err_latched |= NODE_ERR_CONFIG;
+            }
             rs.status = PROTO_PST_OK;
         } else {
             rs.status = PROTO_PST_WRONG_STATE;
@@ -404,11 +478,21 @@ static void on_gait_clock(node_t *n, const proto_frame_t *f, uint64_t rx_us)
         drop(n, drop_of(ps));
         return;
     }
-    gait_t probe;
-    if (m.mode > PROTO_CLOCK_RUN || gait_lookup((gait_id_t)m.gait, (uint8_t)n->p.leg_count,
-                                                (int8_t)n->p.waves, &probe) != GAIT_OK) {
-        drop(n, NODE_DROP_RANGE); /* a gait this robot cannot walk */
+    if (m.mode > PROTO_CLOCK_RUN) {
+        drop(n, NODE_DROP_RANGE);
         return;
+    }
+    /* A gait this robot cannot walk is refused. The answer depends only on the gait id, leg
+     * count and waves, so the last id that passed is remembered (apply_params forgets it):
+     * the lookup costs about 400 instructions on a Cortex-M4, every frame. */
+    if (m.gait != n->gait_ok) {
+        gait_t probe;
+        if (gait_lookup((gait_id_t)m.gait, (uint8_t)n->p.leg_count, (int8_t)n->p.waves, &probe) !=
+            GAIT_OK) {
+            drop(n, NODE_DROP_RANGE);
+            return;
+        }
+        n->gait_ok = m.gait;
     }
     gclock_result_t r = gclock_sample(&n->clk, m.phase, m.phase_rate, m.seq, m.gait, m.mode, rx_us);
     switch (r) {
@@ -602,7 +686,7 @@ static uint8_t ladder(node_t *n, traj_cmd_t *cmd)
             /* Recovery: clock back for clock_recover samples and the foot at neutral. */
             n->st.error &= (uint16_t)~NODE_ERR_CLOCK_LOST;
             n->st.ladder = NODE_LADDER_TRACKING;
-            node_leg_start_gait(&n->leg, cmd, gclock_phase_at(&n->clk, n->now_us));
+            node_leg_start_gait(&n->leg, cmd, n->tick_phase);
             set_state(n, NODE_STANDING);
         }
         return GAIT_STAND;
@@ -662,7 +746,7 @@ static void motion(node_t *n, float dt)
         gait = ladder(n, &cmd);
     }
     if (operational(n->st.state) && n->leg.mode == NODE_LEG_APPROACH && n->leg.neutral_reached) {
-        node_leg_start_gait(&n->leg, &cmd, gclock_phase_at(&n->clk, n->now_us));
+        node_leg_start_gait(&n->leg, &cmd, n->tick_phase);
     }
     if (n->leg.mode != NODE_LEG_GAIT) {
         n->ramp.vx = 0.0f; /* a gait always starts from rest */
@@ -671,7 +755,7 @@ static void motion(node_t *n, float dt)
     }
     ramp_cmd(n, &cmd, dt);
     node_leg_input_t in;
-    in.phase = gclock_phase_at(&n->clk, n->now_us);
+    in.phase = n->tick_phase;
     in.rate = n->clock_mode == PROTO_CLOCK_RUN ? gclock_rate(&n->clk) : 0.0f;
     in.jumped = n->leg_jumped;
     in.gait = gait;
@@ -778,6 +862,7 @@ static void emcy(node_t *n)
             n->err_sent ^= bit;
             continue;
         }
+        n->tick_tx++;
         if (n->hal.ops->can_send(n->hal.ctx, &f) == HAL_OK) {
             n->st.tx_frames++;
             n->st.emcy_sent++;
@@ -818,55 +903,92 @@ static uint8_t ik_status_proto(uint8_t s)
     return (s & LEG_IK_CLAMPED_FAR) ? PROTO_IK_CLAMPED_FAR : PROTO_IK_OK;
 }
 
+static void send_heartbeat(node_t *n)
+{
+    proto_heartbeat_t m;
+    m.state = (uint8_t)n->st.state;
+    m.error_reg = proto_err(n->st.error, n->st.state);
+    m.rx_ok = (uint16_t)n->st.rx_accepted;
+    m.rx_bad = (uint16_t)(n->st.rx_drop[NODE_DROP_UNKNOWN_ID] + n->st.rx_drop[NODE_DROP_LENGTH] +
+                          n->st.rx_drop[NODE_DROP_RANGE]);
+    m.clock_timeouts = n->clock_timeouts;
+    m.seq = n->hb_seq++;
+    proto_frame_t f;
+    if (proto_pack_heartbeat(n->cfg.node_id, &m, &f) == PROTO_OK) {
+        send(n, &f);
+    }
+}
+
+static void send_leg_state(node_t *n)
+{
+    proto_leg_state_t m;
+    bool ok = true;
+    for (unsigned j = 0; j < PROTO_JOINTS; j++) {
+        m.joint[j] = lm_clamp(n->leg.q_cmd[j], -3.1416f, 3.1416f, &ok);
+    }
+    m.state = (uint8_t)n->st.state;
+    m.stage = (uint8_t)n->leg.timing.stage;
+    m.ik_status = ik_status_proto(n->leg.ik_status);
+    uint8_t fl = n->leg.clamp_flags;
+    fl |= (n->leg.ik_status & (LEG_IK_CLAMPED_FAR | LEG_IK_CLAMPED_NEAR)) ? PROTO_LEGF_FOOT_CLAMPED
+                                                                          : 0u;
+    fl |= (n->st.flags & NODE_FLAG_CLOCK_STALE) ? PROTO_LEGF_CLOCK_STALE : 0u;
+    fl |= (n->st.flags & NODE_FLAG_TRANSITION) ? PROTO_LEGF_TRANSITION : 0u;
+    fl |= (n->st.flags & NODE_FLAG_OUTPUTS_ON) ? 0u : PROTO_LEGF_OUTPUTS_OFF;
+    fl |= (n->err_latched != 0u) ? PROTO_LEGF_FAULT : 0u;
+    m.flags = fl;
+    proto_frame_t f;
+    if (proto_pack_leg_state(n->cfg.node_id, &m, &f) == PROTO_OK) {
+        send(n, &f);
+    }
+}
+
+static void send_foot(node_t *n)
+{
+    proto_foot_t m;
+    bool ok = true;
+    m.x = lm_clamp(n->leg.foot[0] - n->p.hip_x, -3.2768f, 3.2767f, &ok);
+    m.y = lm_clamp(n->leg.foot[1] - n->p.hip_y, -3.2768f, 3.2767f, &ok);
+    m.z = lm_clamp(n->leg.foot[2] - n->p.hip_z, -3.2768f, 3.2767f, &ok);
+    m.stage = (uint8_t)n->leg.timing.stage;
+    m.step_phase = lm_wrap01(n->leg.timing.step_phase);
+    proto_frame_t f;
+    if (proto_pack_foot(n->cfg.node_id, &m, &f) == PROTO_OK) {
+        send(n, &f);
+    }
+}
+
+/* Periodic telemetry, at most one frame per tick so that no tick pays for packing more than
+ * one (about 500 instructions each on a Cortex-M4), and none in a tick that already packed an
+ * event frame (EMCY, PARAM_RESP). When several streams are due, the one with the earliest
+ * deadline goes (ties: LEG_STATE, FOOT, HEARTBEAT) and the others wait a tick; their
+ * deadlines stay on their own grid, so the configured rates are kept. */
 static void telemetry(node_t *n)
 {
-    proto_frame_t f;
-    if (due(n->now_us, &n->next_hb_us, n->p.heartbeat_ms)) {
-        proto_heartbeat_t m;
-        m.state = (uint8_t)n->st.state;
-        m.error_reg = proto_err(n->st.error, n->st.state);
-        m.rx_ok = (uint16_t)n->st.rx_accepted;
-        m.rx_bad = (uint16_t)(n->st.rx_drop[NODE_DROP_UNKNOWN_ID] +
-                              n->st.rx_drop[NODE_DROP_LENGTH] + n->st.rx_drop[NODE_DROP_RANGE]);
-        m.clock_timeouts = n->clock_timeouts;
-        m.seq = n->hb_seq++;
-        if (proto_pack_heartbeat(n->cfg.node_id, &m, &f) == PROTO_OK) {
-            send(n, &f);
+    if (n->tick_tx != 0u) {
+        return;
+    }
+    uint64_t *next[3] = {&n->next_ls_us, &n->next_foot_us, &n->next_hb_us};
+    uint32_t period[3] = {n->p.leg_state_ms, n->p.foot_ms, n->p.heartbeat_ms};
+    unsigned pick = 3u;
+    for (unsigned k = 0; k < 3u; k++) {
+        if (period[k] != 0u && n->now_us >= *next[k] && (pick == 3u || *next[k] < *next[pick])) {
+            pick = k;
         }
     }
-    if (due(n->now_us, &n->next_ls_us, n->p.leg_state_ms)) {
-        proto_leg_state_t m;
-        bool ok = true;
-        for (unsigned j = 0; j < PROTO_JOINTS; j++) {
-            m.joint[j] = lm_clamp(n->leg.q_cmd[j], -3.1416f, 3.1416f, &ok);
-        }
-        m.state = (uint8_t)n->st.state;
-        m.stage = (uint8_t)n->leg.timing.stage;
-        m.ik_status = ik_status_proto(n->leg.ik_status);
-        uint8_t fl = n->leg.clamp_flags;
-        fl |= (n->leg.ik_status & (LEG_IK_CLAMPED_FAR | LEG_IK_CLAMPED_NEAR))
-                  ? PROTO_LEGF_FOOT_CLAMPED
-                  : 0u;
-        fl |= (n->st.flags & NODE_FLAG_CLOCK_STALE) ? PROTO_LEGF_CLOCK_STALE : 0u;
-        fl |= (n->st.flags & NODE_FLAG_TRANSITION) ? PROTO_LEGF_TRANSITION : 0u;
-        fl |= (n->st.flags & NODE_FLAG_OUTPUTS_ON) ? 0u : PROTO_LEGF_OUTPUTS_OFF;
-        fl |= (n->err_latched != 0u) ? PROTO_LEGF_FAULT : 0u;
-        m.flags = fl;
-        if (proto_pack_leg_state(n->cfg.node_id, &m, &f) == PROTO_OK) {
-            send(n, &f);
-        }
+    if (pick == 3u || !due(n->now_us, next[pick], period[pick])) {
+        return;
     }
-    if (due(n->now_us, &n->next_foot_us, n->p.foot_ms)) {
-        proto_foot_t m;
-        bool ok = true;
-        m.x = lm_clamp(n->leg.foot[0] - n->p.hip_x, -3.2768f, 3.2767f, &ok);
-        m.y = lm_clamp(n->leg.foot[1] - n->p.hip_y, -3.2768f, 3.2767f, &ok);
-        m.z = lm_clamp(n->leg.foot[2] - n->p.hip_z, -3.2768f, 3.2767f, &ok);
-        m.stage = (uint8_t)n->leg.timing.stage;
-        m.step_phase = lm_wrap01(n->leg.timing.step_phase);
-        if (proto_pack_foot(n->cfg.node_id, &m, &f) == PROTO_OK) {
-            send(n, &f);
-        }
+    switch (pick) {
+    case 0u:
+        send_leg_state(n);
+        break;
+    case 1u:
+        send_foot(n);
+        break;
+    default:
+        send_heartbeat(n);
+        break;
     }
 }
 
@@ -877,9 +999,14 @@ void node_tick(node_t *n, uint64_t now_us)
     }
     uint64_t prev = n->now_us;
     n->now_us = now_us > prev ? now_us : prev;
-    float dt = n->ticked ? (float)(n->now_us - prev) * 1e-6f : 0.0f;
+    uint64_t elapsed = n->now_us - prev;
+    /* through uint32 when it fits (always, but after a 71-minute stall): the same float, but
+     * one instruction instead of a 64-bit conversion routine on a Cortex-M4 */
+    float dt_us = elapsed <= UINT32_MAX ? (float)(uint32_t)elapsed : (float)elapsed;
+    float dt = n->ticked ? dt_us * 1e-6f : 0.0f;
     n->ticked = true;
     n->st.ticks++;
+    n->tick_tx = 0;
     if (n->boot_pending) {
         n->boot_pending = false;
         boot(n);
@@ -893,6 +1020,8 @@ void node_tick(node_t *n, uint64_t now_us)
         on_frame(n, &e.frame, e.t_us);
     }
     gclock_advance(&n->clk, n->now_us);
+    /* The tracker does not change for the rest of the tick: its phase is computed once. */
+    n->tick_phase = gclock_phase_at(&n->clk, n->now_us);
     watch_can(n);
     check_joints(n);
     if ((n->err_latched & NODE_ERR_FAULTING) != 0u && n->st.state != NODE_ESTOP &&
@@ -915,7 +1044,7 @@ void node_tick(node_t *n, uint64_t now_us)
                              ((n->leg.ik_status & LEG_IK_INVALID_INPUT) ? NODE_ERR_IK : 0u));
     emcy(n);
     telemetry(n);
-    n->st.phase = gclock_phase_at(&n->clk, n->now_us);
+    n->st.phase = n->tick_phase;
     n->st.rate = gclock_rate(&n->clk);
     n->st.leg_phase = n->leg.clock;
     n->st.gait = n->leg.in_transition ? n->leg.plan_id : n->leg.cur_id;

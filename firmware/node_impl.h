@@ -78,6 +78,10 @@ struct node {
     bool leg_jumped;          /* the tracker re-set its phase: the leg plans a transition */
     bool outputs_written;     /* joint_write was called in the previous tick */
     uint8_t hb_seq;
+    uint8_t tick_tx;  /* frames packed in the current tick (telemetry takes at most one) */
+    uint8_t gait_ok;  /* last GAIT_CLOCK gait id this robot can walk (0xFF: none checked) */
+    bool cal_pending; /* the servo calibration parameters have not reached the port yet */
+    float tick_phase; /* tracked gait phase at now_us, computed once per tick */
     node_status_t st;
 };
 

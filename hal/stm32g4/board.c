@@ -64,6 +64,27 @@ static int op_joint_write(void *ctx, const float position[HAL_JOINTS])
     return g4_servo_write(position);
 }
 
+/* The node's calibration parameters, all three joints or none (hal_ops_t.joint_set_cal):
+ * every joint is checked against what TIM3 can emit before any is replaced. */
+static int op_joint_set_cal(void *ctx, const hal_servo_cal_t cal[HAL_JOINTS])
+{
+    (void)ctx;
+    servo_cal_t c[HAL_JOINTS];
+    for (uint32_t j = 0; j < HAL_JOINTS; j++) {
+        c[j].min_rad = cal[j].min_rad;
+        c[j].max_rad = cal[j].max_rad;
+        c[j].min_us = cal[j].min_us;
+        c[j].max_us = cal[j].max_us;
+        if (!servo_cal_valid(&c[j])) {
+            return HAL_EINVAL;
+        }
+    }
+    for (uint32_t j = 0; j < HAL_JOINTS; j++) {
+        (void)g4_servo_set_cal(j, &c[j]); /* valid: checked above */
+    }
+    return HAL_OK;
+}
+
 static size_t op_store_size(void *ctx)
 {
     (void)ctx;
@@ -128,6 +149,7 @@ static const hal_ops_t g4_ops = {
     .store_erase = op_store_erase,
     .watchdog_start = op_watchdog_start,
     .watchdog_kick = op_watchdog_kick,
+    .joint_set_cal = op_joint_set_cal, /* called by node_init with the stored calibration */
 };
 
 static const hal_t g4_board = {&g4_ops, NULL};

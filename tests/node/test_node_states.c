@@ -229,16 +229,51 @@ static void param_service_over_can(void **state)
     assert_int_equal(st().state, NODE_WALKING);
 }
 
+/* Runs tick by tick; returns the most frames node 0 handed to its port in one tick. */
+static uint32_t run_max_tx_per_tick(harness_t *h, uint64_t duration_us)
+{
+    uint32_t most = 0;
+    for (uint64_t t = 0; t < duration_us; t += TICK) {
+        node_status_t a = st();
+        h_run(h, TICK);
+        node_status_t b = st();
+        uint32_t n = (b.tx_frames + b.tx_dropped) - (a.tx_frames + a.tx_dropped);
+        most = n > most ? n : most;
+    }
+    return most;
+}
+
 static void telemetry_rates(void **state)
 {
     (void)state;
     harness_t *h = one_leg();
     uint32_t hb0 = h->fc_seen[PROTO_FC_HEARTBEAT], ls0 = h->fc_seen[PROTO_FC_LEG_STATE],
              ft0 = h->fc_seen[PROTO_FC_FOOT];
-    h_run(h, 1000000);
+    assert_int_equal(run_max_tx_per_tick(h, 1000000), 1); /* never two frames in one tick */
     assert_int_equal(h->fc_seen[PROTO_FC_HEARTBEAT] - hb0, 10);
     assert_int_equal(h->fc_seen[PROTO_FC_LEG_STATE] - ls0, 50);
     assert_int_equal(h->fc_seen[PROTO_FC_FOOT] - ft0, 20);
+    /* Periods of 10, 4 and 6 ms (HEARTBEAT, LEG_STATE, FOOT) fall due in the same tick
+     * again and again: still one frame per tick, and every stream keeps its rate (the
+     * later ones wait a tick or two, on their own grid). */
+    static const uint32_t period_ms[3] = {10u, 4u, 6u};
+    for (uint16_t k = 0; k < 3u; k++) {
+        assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, (uint16_t)(0x0010u + k),
+                               U(period_ms[k]), NULL),
+                         PROTO_PST_OK);
+    }
+    h_run(h, 20000);
+    hb0 = h->fc_seen[PROTO_FC_HEARTBEAT];
+    ls0 = h->fc_seen[PROTO_FC_LEG_STATE];
+    ft0 = h->fc_seen[PROTO_FC_FOOT];
+    assert_int_equal(run_max_tx_per_tick(h, 1200000), 1);
+    uint32_t got[3] = {h->fc_seen[PROTO_FC_HEARTBEAT] - hb0, h->fc_seen[PROTO_FC_LEG_STATE] - ls0,
+                       h->fc_seen[PROTO_FC_FOOT] - ft0};
+    for (unsigned k = 0; k < 3u; k++) {
+        uint32_t want = 1200u / period_ms[k]; /* 120, 300, 200 */
+        assert_true(got[k] + 1u >= want && got[k] <= want + 1u);
+    }
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0011, U(20), NULL), PROTO_PST_OK);
     assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0010, U(25), NULL), PROTO_PST_OK);
     assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0012, U(0), NULL), PROTO_PST_OK);
     hb0 = h->fc_seen[PROTO_FC_HEARTBEAT];
@@ -323,6 +358,115 @@ static void bus_off_and_rx_overflow(void **state)
     assert_true((st().error & NODE_ERR_RX_OVERFLOW) != 0u);
 }
 
+/* A port with servo outputs: hal/sim's ops plus a joint_set_cal that records what it got
+ * and, like a real port, refuses pulses it cannot emit (here: above CAL.max_pulse). */
+static struct {
+    uint32_t calls;
+    uint32_t calls_with_outputs_on;
+    uint16_t max_pulse;
+    hal_servo_cal_t cal[HAL_JOINTS];
+} CAL;
+static hal_ops_t cal_ops;
+
+static int rec_set_cal(void *ctx, const hal_servo_cal_t cal[HAL_JOINTS])
+{
+    sim_port_t *p = ctx;
+    CAL.calls++;
+    CAL.calls_with_outputs_on += p->stats.joints_enabled ? 1u : 0u;
+    for (unsigned j = 0; j < HAL_JOINTS; j++) {
+        if (cal[j].min_us > CAL.max_pulse || cal[j].max_us > CAL.max_pulse) {
+            return HAL_EINVAL;
+        }
+    }
+    memcpy(CAL.cal, cal, sizeof CAL.cal);
+    return HAL_OK;
+}
+
+static void servo_calibration(void **state)
+{
+    (void)state;
+    harness_t *h = &H;
+    h_init(h, 1, 4, 100, 50, 77);
+    hal_t sim = sim_port_hal(h->port[0]);
+    cal_ops = *sim.ops;
+    cal_ops.joint_set_cal = rec_set_cal;
+    memset(&CAL, 0, sizeof CAL);
+    CAL.max_pulse = 2200u;
+    hal_t hal = {&cal_ops, sim.ctx};
+    node_config_t cfg;
+    node_config_default(&cfg, 1, 0, 4);
+    assert_int_equal(node_init(&h->node[0], &hal, &cfg, 0u), HAL_OK);
+    /* node_init hands the (default) calibration to the port. */
+    assert_int_equal(CAL.calls, 1);
+    for (unsigned j = 0; j < HAL_JOINTS; j++) {
+        assert_int_equal(CAL.cal[j].min_us, 1000);
+        assert_int_equal(CAL.cal[j].max_us, 2000);
+        assert_float_equal(CAL.cal[j].min_rad, -1.5707964f, 0.0f);
+        assert_float_equal(CAL.cal[j].max_rad, 1.5707964f, 0.0f);
+    }
+    h_run(h, 2000);
+    assert_int_equal(st().state, NODE_PREOP);
+    /* A bad calibration is refused by the node with its status; the port hears nothing. */
+    proto_param_value_t v;
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0080, U(400), NULL),
+                     PROTO_PST_OUT_OF_RANGE);
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0083, U(1000), NULL),
+                     PROTO_PST_OUT_OF_RANGE); /* the same pulse at both ends */
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_F32, 0x0089, F(-2.0f), NULL),
+                     PROTO_PST_OUT_OF_RANGE); /* max angle below min */
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_F32, 0x0086, F(NAN), NULL),
+                     PROTO_PST_NOT_FINITE);
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_F32, 0x0080, F(1000.0f), NULL),
+                     PROTO_PST_WRONG_TYPE);
+    assert_int_equal(CAL.calls, 1);
+    assert_int_equal(param(PROTO_PARAM_READ, 0, 0x0080, U(0), &v), PROTO_PST_OK);
+    assert_int_equal(v.u32, 1000u);
+    /* A good one reaches the port at once, with the other joints unchanged. */
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0084, U(2100), NULL),
+                     PROTO_PST_OK);
+    assert_int_equal(CAL.calls, 2);
+    assert_int_equal(CAL.cal[1].max_us, 2100);
+    assert_int_equal(CAL.cal[0].max_us, 2000);
+    assert_int_equal(CAL.cal[2].max_us, 2000);
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_F32, 0x0088, F(-0.5f), NULL),
+                     PROTO_PST_OK);
+    assert_int_equal(CAL.calls, 3);
+    assert_float_equal(CAL.cal[2].min_rad, -0.5f, 0.0f);
+    /* One the port refuses (2400 us: beyond this port's 2200) is undone: OUT_OF_RANGE. */
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0085, U(2400), NULL),
+                     PROTO_PST_OUT_OF_RANGE);
+    assert_int_equal(CAL.calls, 4);
+    assert_int_equal(CAL.cal[2].max_us, 2000);
+    assert_int_equal(param(PROTO_PARAM_READ, 0, 0x0085, U(0), &v), PROTO_PST_OK);
+    assert_int_equal(v.u32, 2000u);
+    /* With the outputs on it cannot be written: walking, and in PREOP after STOP (the legs
+     * hold their stance, outputs on). */
+    assert_true(h_start(h, PROTO_GAIT_TROT, 2.0, 3500000));
+    assert_true(h->port[0]->stats.joints_enabled);
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0081, U(1200), NULL),
+                     PROTO_PST_WRONG_STATE);
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_STOP), HAL_OK);
+    h_run(h, 5000);
+    assert_int_equal(st().state, NODE_PREOP);
+    assert_true(h->port[0]->stats.joints_enabled);
+    assert_int_equal(param(PROTO_PARAM_WRITE, PROTO_PTYPE_U32, 0x0081, U(1200), NULL),
+                     PROTO_PST_WRONG_STATE);
+    assert_int_equal(CAL.calls, 4);
+    /* DEFAULTS with the outputs on: the default calibration waits until the outputs are off
+     * (the next RESET). */
+    assert_int_equal(param(PROTO_PARAM_DEFAULTS, 0, 0, U(0), NULL), PROTO_PST_OK);
+    assert_int_equal(CAL.calls, 4);
+    assert_int_equal(sim_master_cmd(&h->master, 1, PROTO_CMD_RESET), HAL_OK);
+    h_run(h, 5000);
+    /* RESET: outputs off, the calibration handed over again (now the defaults). */
+    assert_int_equal(st().state, NODE_PREOP);
+    assert_false(h->port[0]->stats.joints_enabled);
+    assert_int_equal(CAL.calls, 5);
+    assert_int_equal(CAL.cal[1].max_us, 2000);
+    assert_float_equal(CAL.cal[2].min_rad, -1.5707964f, 0.0f);
+    assert_int_equal(CAL.calls_with_outputs_on, 0);
+}
+
 static void init_refuses_bad_config(void **state)
 {
     (void)state;
@@ -354,6 +498,7 @@ int main(void)
         cmocka_unit_test(telemetry_rates),
         cmocka_unit_test(store_save_corrupt_and_io_error),
         cmocka_unit_test(bus_off_and_rx_overflow),
+        cmocka_unit_test(servo_calibration),
         cmocka_unit_test(init_refuses_bad_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

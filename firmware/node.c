@@ -1000,8 +1000,8 @@ void node_tick(node_t *n, uint64_t now_us)
     uint64_t prev = n->now_us;
     n->now_us = now_us > prev ? now_us : prev;
     uint64_t elapsed = n->now_us - prev;
-    /* through uint32 when it fits (always, but after a 71-minute stall): the same float, but
-     * one instruction instead of a 64-bit conversion routine on a Cortex-M4 */
+    /* through uint32 when it fits (it does unless the loop stalled for 71 minutes): the same
+     * float, but one instruction instead of a 64-bit conversion routine on a Cortex-M4 */
     float dt_us = elapsed <= UINT32_MAX ? (float)(uint32_t)elapsed : (float)elapsed;
     float dt = n->ticked ? dt_us * 1e-6f : 0.0f;
     n->ticked = true;

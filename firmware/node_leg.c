@@ -57,7 +57,8 @@ bool node_leg_setup(node_leg_t *leg, const param_values_t *p)
     leg->mode = NODE_LEG_IDLE;
     leg->cur_id = GAIT_STAND;
     bool ok = gait_for(p, GAIT_STAND, 0.0f, &leg->cur);
-    return ok && leg_geom_check(&leg->geom) == LEG_IK_OK;
+    /* Sealed once here, so the IK solve on every tick skips the full geometry check. */
+    return ok && leg_geom_seal(&leg->geom) == LEG_IK_OK;
 }
 
 void node_leg_seed(node_leg_t *leg, const float q[3])

@@ -51,6 +51,44 @@ typedef struct hal_can_filter {
 } hal_can_filter_t;
 #define HAL_CAN_MAX_FILTERS 8u
 
+/* The checks every port's can_set_filters makes before it installs anything: HAL_ENOSPC for
+ * more than HAL_CAN_MAX_FILTERS, HAL_EINVAL for a NULL set or an id/mask wider than its frame
+ * format (11 or 29 bits), HAL_OK otherwise. */
+static inline int hal_can_filters_check(const hal_can_filter_t *filters, size_t n)
+{
+    if (n > HAL_CAN_MAX_FILTERS) {
+        return HAL_ENOSPC;
+    }
+    if (n > 0u && filters == NULL) {
+        return HAL_EINVAL;
+    }
+    for (size_t i = 0; i < n; i++) {
+        uint32_t lim = filters[i].ext ? 0x1FFFFFFFu : 0x7FFu;
+        if (filters[i].id > lim || filters[i].mask > lim) {
+            return HAL_EINVAL;
+        }
+    }
+    return HAL_OK;
+}
+
+/* True when frame f passes the filter set (an empty set passes everything): the rule of
+ * hal_can_filter_t, for ports that filter in software. */
+static inline bool hal_can_filters_pass(const hal_can_filter_t *filters, size_t n,
+                                        const proto_frame_t *f)
+{
+    if (n == 0u) {
+        return true;
+    }
+    bool ext = (f->flags & PROTO_FRAME_EXT) != 0u;
+    for (size_t i = 0; i < n; i++) {
+        if (filters[i].ext == ext &&
+            (f->id & filters[i].mask) == (filters[i].id & filters[i].mask)) {
+            return true;
+        }
+    }
+    return false;
+}
+
 /* Called by the port (any context, often an ISR) when the controller state changes. */
 typedef void (*hal_can_state_cb_t)(void *user, hal_can_state_t state, hal_can_counters_t cnt);
 

@@ -215,19 +215,15 @@ static int op_can_set_filters(void *ctx, const hal_can_filter_t *filters, size_t
 {
     hal_linux_t *p = ctx;
     struct can_filter f[HAL_CAN_MAX_FILTERS];
-    if (n > HAL_CAN_MAX_FILTERS) {
-        return HAL_ENOSPC;
+    int rc = hal_can_filters_check(filters, n);
+    if (rc != HAL_OK) {
+        return rc;
     }
     for (size_t i = 0; i < n; i++) {
-        uint32_t lim = filters[i].ext ? CAN_EFF_MASK : CAN_SFF_MASK;
-        if (filters[i].id > lim || filters[i].mask > lim) {
-            return HAL_EINVAL;
-        }
         /* Match the frame format exactly and never pass remote frames. */
         f[i].can_id = filters[i].id | (filters[i].ext ? CAN_EFF_FLAG : 0u);
         f[i].can_mask = filters[i].mask | CAN_EFF_FLAG | CAN_RTR_FLAG;
     }
-    int rc;
     if (n == 0) {
         struct can_filter all = {.can_id = 0, .can_mask = 0};
         rc = setsockopt(p->fd, SOL_CAN_RAW, CAN_RAW_FILTER, &all, sizeof all);

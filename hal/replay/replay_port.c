@@ -30,17 +30,7 @@ void replay_port_set_time(replay_port_t *p, uint64_t t_us)
 
 bool replay_port_accepts(const replay_port_t *p, const proto_frame_t *frame)
 {
-    if (p->nfilters == 0u) {
-        return true;
-    }
-    bool ext = (frame->flags & PROTO_FRAME_EXT) != 0u;
-    for (size_t i = 0; i < p->nfilters; i++) {
-        const hal_can_filter_t *flt = &p->filters[i];
-        if (flt->ext == ext && (frame->id & flt->mask) == (flt->id & flt->mask)) {
-            return true;
-        }
-    }
-    return false;
+    return hal_can_filters_pass(p->filters, p->nfilters, frame);
 }
 
 static int rp_can_send(void *ctx, const proto_frame_t *frame)
@@ -62,17 +52,9 @@ static int rp_can_send(void *ctx, const proto_frame_t *frame)
 static int rp_can_set_filters(void *ctx, const hal_can_filter_t *filters, size_t n)
 {
     replay_port_t *p = ctx;
-    if (n > HAL_CAN_MAX_FILTERS) {
-        return HAL_ENOSPC;
-    }
-    if (n > 0u && filters == NULL) {
-        return HAL_EINVAL;
-    }
-    for (size_t i = 0; i < n; i++) {
-        uint32_t lim = filters[i].ext ? 0x1FFFFFFFu : 0x7FFu;
-        if (filters[i].id > lim || filters[i].mask > lim) {
-            return HAL_EINVAL;
-        }
+    int rc = hal_can_filters_check(filters, n);
+    if (rc != HAL_OK) {
+        return rc;
     }
     for (size_t i = 0; i < n; i++) {
         p->filters[i] = filters[i];

@@ -136,17 +136,7 @@ static uint64_t arb_key(const proto_frame_t *f)
 
 static bool filters_pass(const sim_port_t *p, const proto_frame_t *f)
 {
-    if (p->nfilters == 0) {
-        return true;
-    }
-    bool ext = (f->flags & PROTO_FRAME_EXT) != 0;
-    for (size_t i = 0; i < p->nfilters; i++) {
-        const hal_can_filter_t *flt = &p->filters[i];
-        if (flt->ext == ext && (f->id & flt->mask) == (flt->id & flt->mask)) {
-            return true;
-        }
-    }
-    return false;
+    return hal_can_filters_pass(p->filters, p->nfilters, f);
 }
 
 static bool txq_push(sim_port_t *p, const proto_frame_t *f)
@@ -223,17 +213,9 @@ static int op_can_send(void *ctx, const proto_frame_t *f)
 static int op_can_set_filters(void *ctx, const hal_can_filter_t *filters, size_t n)
 {
     sim_port_t *p = ctx;
-    if (n > HAL_CAN_MAX_FILTERS) {
-        return HAL_ENOSPC;
-    }
-    if (n > 0 && filters == NULL) {
-        return HAL_EINVAL;
-    }
-    for (size_t i = 0; i < n; i++) {
-        uint32_t lim = filters[i].ext ? 0x1FFFFFFFu : 0x7FFu;
-        if (filters[i].id > lim || filters[i].mask > lim) {
-            return HAL_EINVAL;
-        }
+    int rc = hal_can_filters_check(filters, n);
+    if (rc != HAL_OK) {
+        return rc;
     }
     for (size_t i = 0; i < n; i++) {
         p->filters[i] = filters[i];

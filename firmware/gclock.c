@@ -37,7 +37,13 @@ float gclock_rate(const gclock_t *g)
 
 static float seconds(uint64_t from_us, uint64_t to_us)
 {
-    return to_us > from_us ? (float)(to_us - from_us) * 1e-6f : 0.0f;
+    if (to_us <= from_us) {
+        return 0.0f;
+    }
+    uint64_t d = to_us - from_us;
+    /* Through uint32 when it fits (always between samples): the same float, but a single
+     * instruction instead of the 64-bit conversion routine a Cortex-M4 has to call. */
+    return (d <= UINT32_MAX ? (float)(uint32_t)d : (float)d) * 1e-6f;
 }
 
 void gclock_advance(gclock_t *g, uint64_t now_us)

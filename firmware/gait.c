@@ -113,11 +113,8 @@ static void gait_generate_wave(gait_id_t id, uint8_t pairs, int8_t waves, gait_t
     }
 }
 
-gait_status_t gait_lookup(gait_id_t id, uint8_t leg_count, int8_t waves, gait_t *out)
+gait_status_t gait_available(gait_id_t id, uint8_t leg_count, int8_t waves)
 {
-    if (out == NULL) {
-        return GAIT_ERR_NULL;
-    }
     if (!gait_id_valid(id)) {
         return GAIT_ERR_UNKNOWN_ID;
     }
@@ -140,22 +137,38 @@ gait_status_t gait_lookup(gait_id_t id, uint8_t leg_count, int8_t waves, gait_t 
             return GAIT_ERR_WAVES;
         }
     }
-    gait_t g;
-    memset(&g, 0, sizeof g);
-    g.id = id;
-    g.leg_count = leg_count;
-    if (generated) {
-        g.waves = waves;
+    return GAIT_OK;
+}
+
+gait_status_t gait_lookup(gait_id_t id, uint8_t leg_count, int8_t waves, gait_t *out)
+{
+    if (out == NULL) {
+        return GAIT_ERR_NULL;
     }
-    g.period_s = row->period_s;
+    gait_status_t s = gait_available(id, leg_count, waves);
+    if (s != GAIT_OK) {
+        return s;
+    }
+    const gait_row_t *row = &gait_rows[id];
+    bool generated = (id == GAIT_CATERPILLAR || id == GAIT_CENTIPEDE);
+    uint8_t pairs = (uint8_t)(leg_count / 2u);
+    /* Built in place: nothing below can fail, and a local copy would cost a second pass over
+     * the 32-leg table. */
+    gait_t *g = out;
+    memset(g, 0, sizeof *g);
+    g->id = id;
+    g->leg_count = leg_count;
+    if (generated) {
+        g->waves = waves;
+    }
+    g->period_s = row->period_s;
     for (uint8_t i = 0; i < leg_count; i++) {
-        g.legs[i].duty = row->duty;
-        g.legs[i].trigger = (row->legs != 0u) ? row->trigger[i] : 0.0f;
+        g->legs[i].duty = row->duty;
+        g->legs[i].trigger = (row->legs != 0u) ? row->trigger[i] : 0.0f;
     }
     if (generated) {
-        gait_generate_wave(id, pairs, waves, &g);
+        gait_generate_wave(id, pairs, waves, g);
     }
-    *out = g;
     return GAIT_OK;
 }
 

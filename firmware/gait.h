@@ -89,6 +89,10 @@ typedef struct {
  * gait does not exist for, or a bad wave count. Stand exists for every leg count. */
 gait_status_t gait_lookup(gait_id_t id, uint8_t leg_count, int8_t waves, gait_t *out);
 
+/* What gait_lookup would return for these arguments with a valid out, without building the
+ * gait: GAIT_OK, or the same error for an unknown id, leg count or wave count. */
+gait_status_t gait_available(gait_id_t id, uint8_t leg_count, int8_t waves);
+
 /* Finds the id whose name (see gait_name) equals `name`; also accepts "rack" for pace.
  * Fails with GAIT_ERR_NAME (leaving *id_out untouched) for an unknown name or NULL. */
 gait_status_t gait_id_from_name(const char *name, gait_id_t *id_out);

@@ -14,15 +14,14 @@ enum { TR_MODE_NORMAL = 0, TR_MODE_FROM_STAND = 1, TR_MODE_TO_STAND = 2 };
 static bool tr_steps_leg(gait_leg_t a, gait_leg_t b, float *shift, float *min_support)
 {
     *shift = lm_wrap_half(a.trigger - b.trigger);
-    *min_support = fminf(a.duty, b.duty);
+    /* Not fminf, a library call on a Cortex-M4: both duties are checked, never NaN. */
+    *min_support = a.duty < b.duty ? a.duty : b.duty;
     return a.duty < 1.0f && b.duty < 1.0f;
 }
 
-uint8_t gait_transition_steps(const gait_t *a, const gait_t *b)
+/* gait_transition_steps for two gaits already checked, with the same leg count. */
+static uint8_t tr_steps_checked(const gait_t *a, const gait_t *b)
 {
-    if (gait_check(a) != GAIT_OK || gait_check(b) != GAIT_OK || a->leg_count != b->leg_count) {
-        return 0u;
-    }
     uint32_t k = 1u;
     for (uint8_t i = 0; i < a->leg_count; i++) {
         float shift;
@@ -38,6 +37,14 @@ uint8_t gait_transition_steps(const gait_t *a, const gait_t *b)
     return (uint8_t)k;
 }
 
+uint8_t gait_transition_steps(const gait_t *a, const gait_t *b)
+{
+    if (gait_check(a) != GAIT_OK || gait_check(b) != GAIT_OK || a->leg_count != b->leg_count) {
+        return 0u;
+    }
+    return tr_steps_checked(a, b);
+}
+
 uint8_t gait_transition_cycles(uint8_t steps)
 {
     /* The step in progress (< 1), the unshifted next step (1), K shifted steps (K), plus at
@@ -51,12 +58,19 @@ static float tr_leg_end(const gait_transition_leg_t *l)
     switch (l->mode) {
     case TR_MODE_FROM_STAND:
         return l->first_b;
-    case TR_MODE_TO_STAND:
-        return fmaxf(l->lift0 + l->transfer_a, 0.0f);
+    case TR_MODE_TO_STAND: {
+        /* fmaxf(end, 0) without the library call (per tick): NaN gives 0 as well. */
+        float end = l->lift0 + l->transfer_a;
+        return end > 0.0f ? end : 0.0f;
+    }
     default:
         return l->lift0 + (float)l->steps + 1.0f - l->shift;
     }
 }
+
+static gait_status_t tr_plan_leg_checked(const gait_t *a, const gait_t *b, uint8_t leg,
+                                         float start_phase, uint8_t steps,
+                                         gait_transition_leg_t *out);
 
 gait_status_t gait_transition_plan_leg(const gait_t *a, const gait_t *b, uint8_t leg,
                                        float start_phase, uint8_t steps, gait_transition_leg_t *out)
@@ -74,6 +88,33 @@ gait_status_t gait_transition_plan_leg(const gait_t *a, const gait_t *b, uint8_t
     if (a->leg_count != b->leg_count) {
         return GAIT_ERR_MISMATCH;
     }
+    return tr_plan_leg_checked(a, b, leg, start_phase, steps, out);
+}
+
+gait_status_t gait_transition_start_leg(const gait_t *a, const gait_t *b, uint8_t leg,
+                                        float start_phase, gait_transition_leg_t *out)
+{
+    if (a == NULL || b == NULL || out == NULL) {
+        return GAIT_ERR_NULL;
+    }
+    gait_status_t s = gait_check(a);
+    if (s == GAIT_OK) {
+        s = gait_check(b);
+    }
+    if (s != GAIT_OK) {
+        return s;
+    }
+    if (a->leg_count != b->leg_count) {
+        return GAIT_ERR_MISMATCH;
+    }
+    return tr_plan_leg_checked(a, b, leg, start_phase, tr_steps_checked(a, b), out);
+}
+
+/* The rest of gait_transition_plan_leg once both gaits passed gait_check and match. */
+static gait_status_t tr_plan_leg_checked(const gait_t *a, const gait_t *b, uint8_t leg,
+                                         float start_phase, uint8_t steps,
+                                         gait_transition_leg_t *out)
+{
     if (leg >= a->leg_count) {
         return GAIT_ERR_LEG;
     }
@@ -180,12 +221,12 @@ bool gait_transition_leg_timing(const gait_transition_leg_t *leg, float u, gait_
     if (leg->mode != TR_MODE_NORMAL || u < first) {
         /* The step under way at the start, on A's timing (from stand: A is support only). */
         float s = u - leg->lift0;
-        tr_fill(out, s - floorf(s), duty_a, 1.0f);
+        tr_fill(out, s - lm_floor(s), duty_a, 1.0f);
         return false;
     }
     float k = (float)leg->steps;
     float cyc = 1.0f - leg->shift / k;
-    float n = floorf((u - first) / cyc); /* 0 .. K-1: index of the shifted step */
+    float n = lm_floor((u - first) / cyc); /* 0 .. K-1: index of the shifted step */
     if (n > k - 1.0f) {
         n = k - 1.0f;
     }

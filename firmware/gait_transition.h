@@ -53,6 +53,12 @@ gait_status_t gait_transition_plan_leg(const gait_t *a, const gait_t *b, uint8_t
                                        float start_phase, uint8_t steps,
                                        gait_transition_leg_t *out);
 
+/* gait_transition_plan_leg() with steps = gait_transition_steps(a, b), the two gaits checked
+ * once instead of twice each; fails as gait_transition_plan_leg() (bad gaits, different leg
+ * counts, a leg out of range, a non-finite phase), *out then untouched. */
+gait_status_t gait_transition_start_leg(const gait_t *a, const gait_t *b, uint8_t leg,
+                                        float start_phase, gait_transition_leg_t *out);
+
 /* K for the pair (a, b): the smallest step count that keeps every support at least half the
  * shorter support of a and b (1 if nothing needs to move); 0 on bad input. */
 uint8_t gait_transition_steps(const gait_t *a, const gait_t *b);

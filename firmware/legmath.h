@@ -11,6 +11,10 @@ static inline bool lm_is_finite(float x)
     return isfinite(x) != 0;
 }
 
+/* floorf(x), bit for bit (NaN, infinities and signed zeros included), through an integer
+ * conversion when |x| < 2^31: two instructions on a Cortex-M4 instead of a library call. */
+float lm_floor(float x);
+
 /* Wraps x into [0, 1); a non-finite x gives 0 (callers check finiteness first). */
 float lm_wrap01(float x);
 

@@ -149,7 +149,8 @@ static void apply_params(node_t *n)
     c.latency_s = n->p.latency_us * 1e-6f;
     c.resync_us = n->p.clock_safe_ms * 1000u / 4u;
     n->clk.cfg = c;
-    n->gait_ok = 0xFFu; /* leg count or waves may have changed */
+    n->gait_ok = 0xFFu;             /* leg count or waves may have changed */
+    n->leg.plan_gait_valid = false; /* and the duty: the planned target is built again */
     if (n->hal.ops->can_set_filters != NULL) {
         uint32_t id = n->cfg.node_id;
         hal_can_filter_t f[6] = {
@@ -483,11 +484,10 @@ static void on_gait_clock(node_t *n, const proto_frame_t *f, uint64_t rx_us)
         return;
     }
     /* A gait this robot cannot walk is refused. The answer depends only on the gait id, leg
-     * count and waves, so the last id that passed is remembered (apply_params forgets it):
-     * the lookup costs about 400 instructions on a Cortex-M4, every frame. */
+     * count and waves, so the last id that passed is remembered (apply_params forgets it).
+     * Only the answer is needed: the gait itself is built when the leg plans the change. */
     if (m.gait != n->gait_ok) {
-        gait_t probe;
-        if (gait_lookup((gait_id_t)m.gait, (uint8_t)n->p.leg_count, (int8_t)n->p.waves, &probe) !=
+        if (gait_available((gait_id_t)m.gait, (uint8_t)n->p.leg_count, (int8_t)n->p.waves) !=
             GAIT_OK) {
             drop(n, NODE_DROP_RANGE);
             return;

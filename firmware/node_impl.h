@@ -36,6 +36,10 @@ typedef struct node_leg {
     gait_transition_leg_t plan;
     uint8_t plan_id; /* target gait of the plan */
     float plan_off;  /* offset of the plan's target */
+    /* The plan's target as plan() built it, taken over when the transition ends instead of a
+     * second lookup; not valid after a parameter change (node.c: apply_params). */
+    gait_t plan_gait;
+    bool plan_gait_valid;
     float plan_u;    /* gait cycles since the plan started */
     float clock;     /* leg clock phase [0, 1): continuous */
     float off;       /* master phase - leg clock */

@@ -133,24 +133,23 @@ static void approach_step(node_leg_t *leg, const param_values_t *p, float dt)
 static void plan(node_leg_t *leg, const param_values_t *p, uint8_t id, float off,
                  uint32_t *transitions)
 {
-    gait_t b;
-    if (!gait_for(p, id, off, &b)) {
+    /* Built straight into plan_gait (no copy of the 32-leg table): it is only read while
+     * plan_gait_valid, which a plan sets again below. */
+    gait_t *b = &leg->plan_gait;
+    leg->plan_gait_valid = false;
+    if (!gait_for(p, id, off, b)) {
         return; /* unknown for this robot: the frame check refuses such gaits before */
     }
     if (id == GAIT_STAND && leg->cur_id == GAIT_STAND) {
-        leg->cur = b; /* no steps: an offset does not move any foot */
+        leg->cur = *b; /* no steps: an offset does not move any foot */
         leg->cur_off = off;
         return;
     }
-    uint8_t k = gait_transition_steps(&leg->cur, &b);
-    gait_status_t st = GAIT_ERR_MISMATCH;
-    if (k > 0u) {
-        st = gait_transition_plan_leg(&leg->cur, &b, (uint8_t)p->leg_index, leg->clock, k,
-                                      &leg->plan);
-    }
+    gait_status_t st =
+        gait_transition_start_leg(&leg->cur, b, (uint8_t)p->leg_index, leg->clock, &leg->plan);
     (*transitions)++;
     if (st != GAIT_OK) {
-        leg->cur = b;
+        leg->cur = *b;
         leg->cur_id = id;
         leg->cur_off = off;
         return;
@@ -159,6 +158,7 @@ static void plan(node_leg_t *leg, const param_values_t *p, uint8_t id, float off
     leg->plan_id = id;
     leg->plan_off = off;
     leg->plan_u = 0.0f;
+    leg->plan_gait_valid = true;
 }
 
 static void advance_clock(node_leg_t *leg, const node_leg_input_t *in)
@@ -200,9 +200,12 @@ static void gait_step(node_leg_t *leg, const param_values_t *p, const node_leg_i
         bool done = gait_transition_leg_timing(&leg->plan, leg->plan_u, &leg->timing);
         if (done) {
             gait_t b;
-            if (gait_for(p, leg->plan_id, leg->plan_off, &b)) {
+            if (leg->plan_gait_valid) {
+                leg->cur = leg->plan_gait; /* gait_for(plan_id, plan_off), unchanged since */
+            } else if (gait_for(p, leg->plan_id, leg->plan_off, &b)) {
                 leg->cur = b;
             }
+            leg->plan_gait_valid = false;
             leg->cur_id = leg->plan_id;
             leg->cur_off = leg->plan_off;
             leg->in_transition = false;

@@ -3,6 +3,11 @@
 leg_add_test(bench_node TARGET LABELS bench SOURCES bench_node.c LIBS legfw legproto
              TIMEOUT 600)
 
+# The cheaper forms the tick uses (lm_floor, gait_available, gait_transition_start_leg) give
+# the results of the forms they replace, checked against them on both libms.
+leg_add_test(test_fast_paths TARGET LABELS unit SOURCES test_fast_paths.c LIBS legfw
+             TIMEOUT 600)
+
 # The multi-leg simulation: four nodes and a gait master on the hal/sim bus, the node fault
 # matrix of tests/node, built for the target from those very sources (unless tests/node
 # already registers it as a TARGET test itself).

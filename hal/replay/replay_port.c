@@ -1,6 +1,7 @@
 /* The replay port's HAL ops. They mirror hal/sim's port semantics on purpose: a difference
  * here would make a replayed node diverge from the simulated one. */
 #include "replay_port.h"
+#include "sim_flash.h"
 
 #include <string.h>
 
@@ -52,15 +53,7 @@ static int rp_can_send(void *ctx, const proto_frame_t *frame)
 static int rp_can_set_filters(void *ctx, const hal_can_filter_t *filters, size_t n)
 {
     replay_port_t *p = ctx;
-    int rc = hal_can_filters_check(filters, n);
-    if (rc != HAL_OK) {
-        return rc;
-    }
-    for (size_t i = 0; i < n; i++) {
-        p->filters[i] = filters[i];
-    }
-    p->nfilters = n;
-    return HAL_OK;
+    return sim_filters_install(p->filters, &p->nfilters, filters, n);
 }
 
 static hal_can_state_t rp_can_get_state(void *ctx, hal_can_counters_t *cnt)
@@ -128,24 +121,13 @@ static size_t rp_store_size(void *ctx)
 static int rp_store_read(void *ctx, uint32_t off, void *buf, size_t len)
 {
     const replay_port_t *p = ctx;
-    if (off > p->store_size || len > p->store_size - off) {
-        return HAL_EINVAL;
-    }
-    memcpy(buf, &p->store[off], len);
-    return HAL_OK;
+    return sim_flash_read(p->store, p->store_size, off, buf, len);
 }
 
 static int rp_store_write(void *ctx, uint32_t off, const void *buf, size_t len)
 {
     replay_port_t *p = ctx;
-    if (off > p->store_size || len > p->store_size - off) {
-        return HAL_EINVAL;
-    }
-    const uint8_t *src = buf;
-    for (size_t i = 0; i < len; i++) {
-        p->store[off + i] &= src[i]; /* flash: programming only clears bits */
-    }
-    return HAL_OK;
+    return sim_flash_program(p->store, p->store_size, off, buf, len);
 }
 
 static int rp_store_erase(void *ctx)

@@ -1,6 +1,7 @@
 /* The in-memory CAN bus of hal/sim: event loop in virtual nanoseconds, arbitration by id,
  * bit-exact frame lengths, seeded fault injection, and the HAL ops of one port. */
 #include "sim_bus.h"
+#include "sim_flash.h"
 
 #include <string.h>
 
@@ -213,15 +214,7 @@ static int op_can_send(void *ctx, const proto_frame_t *f)
 static int op_can_set_filters(void *ctx, const hal_can_filter_t *filters, size_t n)
 {
     sim_port_t *p = ctx;
-    int rc = hal_can_filters_check(filters, n);
-    if (rc != HAL_OK) {
-        return rc;
-    }
-    for (size_t i = 0; i < n; i++) {
-        p->filters[i] = filters[i];
-    }
-    p->nfilters = n;
-    return HAL_OK;
+    return sim_filters_install(p->filters, &p->nfilters, filters, n);
 }
 
 static hal_can_state_t op_can_get_state(void *ctx, hal_can_counters_t *cnt)
@@ -305,15 +298,11 @@ static size_t op_store_size(void *ctx)
 
 static int op_store_read(void *ctx, uint32_t off, void *buf, size_t len)
 {
-    sim_port_t *p = ctx;
+    const sim_port_t *p = ctx;
     if (p->store_fail) {
         return HAL_EIO;
     }
-    if (off > p->store_size || len > p->store_size - off) {
-        return HAL_EINVAL;
-    }
-    memcpy(buf, &p->store[off], len);
-    return HAL_OK;
+    return sim_flash_read(p->store, p->store_size, off, buf, len);
 }
 
 static int op_store_write(void *ctx, uint32_t off, const void *buf, size_t len)
@@ -322,14 +311,7 @@ static int op_store_write(void *ctx, uint32_t off, const void *buf, size_t len)
     if (p->store_fail) {
         return HAL_EIO;
     }
-    if (off > p->store_size || len > p->store_size - off) {
-        return HAL_EINVAL;
-    }
-    const uint8_t *src = buf;
-    for (size_t i = 0; i < len; i++) {
-        p->store[off + i] &= src[i]; /* flash: programming only clears bits */
-    }
-    return HAL_OK;
+    return sim_flash_program(p->store, p->store_size, off, buf, len);
 }
 
 static int op_store_erase(void *ctx)

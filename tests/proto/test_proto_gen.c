@@ -194,7 +194,8 @@ static void assert_frames_equal(const proto_frame_t *a, const proto_frame_t *b)
 static unsigned pack_ok[GEN_COUNT], pack_failed[GEN_COUNT];
 static unsigned pack_seen[PROTO_E_NOT_FINITE + 1], unpack_seen[PROTO_E_NOT_FINITE + 1];
 
-static void compare_pack(size_t i, const proto_msg_desc_t *d, uint8_t node, const uint8_t *msg)
+static proto_status_t compare_pack(size_t i, const proto_msg_desc_t *d, uint8_t node,
+                                   const uint8_t *msg)
 {
     proto_frame_t a, b, untouched;
     frame_fill(&a, 0xA5);
@@ -214,6 +215,7 @@ static void compare_pack(size_t i, const proto_msg_desc_t *d, uint8_t node, cons
         assert_memory_equal(&a, &untouched, sizeof a);
         pack_failed[i]++;
     }
+    return sa;
 }
 
 static void pack_matches_the_engine(void **state)
@@ -243,6 +245,58 @@ static void pack_matches_the_engine(void **state)
         print_message("pack status %-20s %7u\n", proto_status_name(want[k]), pack_seen[want[k]]);
         assert_true(pack_seen[want[k]] > 0u);
     }
+}
+
+#define SWEEP 256 /* floats either side of each end */
+
+/* Every float signal swept one float at a time across each end of its range, the rounding
+ * step above its lowest value and its wrap: where the generated code's constants (its float
+ * bounds, the bits of x + 0.5) meet the engine's comparisons, which random values reach only
+ * by chance. Each end of the range must be seen both taken and refused. */
+static void float_ends_match_the_engine(void **state)
+{
+    (void)state;
+    rs = 0xA4093822299F31D0ull;
+    unsigned swept = 0;
+    for (size_t i = 0; i < GEN_COUNT; i++) {
+        const proto_msg_desc_t *d = proto_msg_by_fc((uint8_t)gen[i].fc);
+        assert_non_null(d);
+        uint8_t node = (uint8_t)(d->nodes == PROTO_NODES_BROADCAST ? 0u : 1u);
+        for (uint8_t k = 0; k < d->signal_count; k++) {
+            const proto_signal_desc_t *s = &d->signals[k];
+            if (s->ctype != PROTO_CT_F32) {
+                continue;
+            }
+            uint8_t msg[sizeof(proto_msg_t)];
+            memset(msg, 0, sizeof msg);
+            for (uint8_t j = 0; j < d->signal_count; j++) {
+                put_in_range(&d->signals[j], msg);
+            }
+            const float ends[] = {(float)s->raw_min - 0.5f, (float)s->raw_min + 0.5f,
+                                  (float)s->raw_max + 0.5f, (float)s->raw_max + 1.5f};
+            /* the ends a value crosses from taken to refused */
+            const bool edge[] = {true, false, !s->wraps, s->wraps};
+            for (size_t e = 0; e < sizeof ends / sizeof ends[0]; e++) {
+                float v0 = ends[e] * s->scale + s->offset;
+                uint32_t b0;
+                memcpy(&b0, &v0, sizeof b0);
+                unsigned taken = 0, refused = 0;
+                for (int step = -SWEEP; step <= SWEEP; step++) {
+                    msg_field_store(s, msg, 0, f32_of_bits(b0 + (uint32_t)step));
+                    proto_status_t st = compare_pack(i, d, node, msg);
+                    taken += st == PROTO_OK;
+                    refused += st == PROTO_E_RANGE;
+                }
+                if (edge[e] && (taken == 0u || refused == 0u)) {
+                    fail_msg("%s.%s: %u taken, %u refused around %g", d->name, s->name, taken,
+                             refused, (double)ends[e]);
+                }
+                swept++;
+            }
+        }
+    }
+    print_message("swept %u ends of float signals, %d floats either side, all as the engine\n",
+                  swept, SWEEP);
 }
 
 /* ---- unpack ---- */
@@ -415,6 +469,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_message_is_compared),
         cmocka_unit_test(pack_matches_the_engine),
+        cmocka_unit_test(float_ends_match_the_engine),
         cmocka_unit_test(unpack_matches_the_engine),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

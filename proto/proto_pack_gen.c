@@ -79,18 +79,24 @@ proto_status_t proto_pack_gait_clock(const proto_gait_clock_t *m, proto_frame_t 
     /* phase: bits 0..15 */
     float v0 = m->phase;
     float x0 = v0 / 1.5258789e-05f;
-    if (!(x0 > -0.49999997f && x0 < 65536.5f)) {
+    float t0 = x0 + 0.5f;
+    uint32_t b0;
+    memcpy(&b0, &t0, sizeof b0);
+    if (b0 - 0x33800000u > 0x1400007Fu) {
         return isfinite(v0) ? PROTO_E_RANGE : PROTO_E_NOT_FINITE;
     }
-    uint32_t r0 = (uint32_t)(x0 + 0.5f);
+    uint32_t r0 = (uint32_t)t0;
     lo |= (r0 & 0xFFFFu);
     /* phase_rate: bits 16..31 */
     float v1 = m->phase_rate;
     float x1 = v1 / 0.001f;
-    if (!(x1 > -0.49999997f && x1 < 20000.5f)) {
+    float t1 = x1 + 0.5f;
+    uint32_t b1;
+    memcpy(&b1, &t1, sizeof b1);
+    if (b1 - 0x33800000u > 0x131C41FFu) {
         return isfinite(v1) ? PROTO_E_RANGE : PROTO_E_NOT_FINITE;
     }
-    uint32_t r1 = (uint32_t)(x1 + 0.5f);
+    uint32_t r1 = (uint32_t)t1;
     lo |= r1 << 16u;
     /* seq: bits 32..47 */
     uint32_t r2 = m->seq;
@@ -224,18 +230,24 @@ proto_status_t proto_pack_motion(const proto_motion_t *m, proto_frame_t *out)
     /* body_height: bits 48..55 */
     float v3 = m->body_height;
     float x3 = v3 / 0.005f;
-    if (!(x3 > -0.49999997f && x3 < 255.5f)) {
+    float t3 = x3 + 0.5f;
+    uint32_t b3;
+    memcpy(&b3, &t3, sizeof b3);
+    if (b3 - 0x33800000u > 0x0FFFFFFFu) {
         return isfinite(v3) ? PROTO_E_RANGE : PROTO_E_NOT_FINITE;
     }
-    uint32_t r3 = (uint32_t)(x3 + 0.5f);
+    uint32_t r3 = (uint32_t)t3;
     hi |= r3 << 16u;
     /* step_height: bits 56..63 */
     float v4 = m->step_height;
     float x4 = v4 / 0.002f;
-    if (!(x4 > -0.49999997f && x4 < 255.5f)) {
+    float t4 = x4 + 0.5f;
+    uint32_t b4;
+    memcpy(&b4, &t4, sizeof b4);
+    if (b4 - 0x33800000u > 0x0FFFFFFFu) {
         return isfinite(v4) ? PROTO_E_RANGE : PROTO_E_NOT_FINITE;
     }
-    uint32_t r4 = (uint32_t)(x4 + 0.5f);
+    uint32_t r4 = (uint32_t)t4;
     hi |= r4 << 24u;
     out->id = PROTO_ID(PROTO_FC_MOTION, PROTO_NODE_BROADCAST);
     out->len = 8u;
@@ -387,15 +399,12 @@ proto_status_t proto_pack_auth(uint8_t node, const proto_auth_t *m, proto_frame_
     lo |= r0;
     /* slot: bits 4..5 */
     uint32_t r1 = m->slot;
-    if (r1 > 3u) {
+    /* key_id: bits 6..7 */
+    uint32_t r2 = m->key_id;
+    if (((r1 >> 2u) | (r2 >> 2u)) != 0u) {
         return PROTO_E_RANGE;
     }
     lo |= r1 << 4u;
-    /* key_id: bits 6..7 */
-    uint32_t r2 = m->key_id;
-    if (r2 > 3u) {
-        return PROTO_E_RANGE;
-    }
     lo |= r2 << 6u;
     /* fv: bits 8..23 */
     uint32_t r3 = m->fv;
@@ -777,10 +786,13 @@ proto_status_t proto_pack_foot(uint8_t node, const proto_foot_t *m, proto_frame_
     /* step_phase: bits 56..63 */
     float v4 = m->step_phase;
     float x4 = v4 / 0.00390625f;
-    if (!(x4 > -0.49999997f && x4 < 256.5f)) {
+    float t4 = x4 + 0.5f;
+    uint32_t b4;
+    memcpy(&b4, &t4, sizeof b4);
+    if (b4 - 0x33800000u > 0x10007FFFu) {
         return isfinite(v4) ? PROTO_E_RANGE : PROTO_E_NOT_FINITE;
     }
-    uint32_t r4 = (uint32_t)(x4 + 0.5f);
+    uint32_t r4 = (uint32_t)t4;
     hi |= (r4 & 0xFFu) << 24u;
     out->id = PROTO_ID(PROTO_FC_FOOT, node);
     out->len = 8u;
@@ -1069,15 +1081,12 @@ proto_status_t proto_pack_chal(uint8_t node, const proto_chal_t *m, proto_frame_
     uint32_t hi = 0u;
     /* slot: bits 0..1 */
     uint32_t r0 = m->slot;
-    if (r0 > 3u) {
+    /* key_id: bits 2..3 */
+    uint32_t r1 = m->key_id;
+    if (((r0 >> 2u) | (r1 >> 2u)) != 0u) {
         return PROTO_E_RANGE;
     }
     lo |= r0;
-    /* key_id: bits 2..3 */
-    uint32_t r1 = m->key_id;
-    if (r1 > 3u) {
-        return PROTO_E_RANGE;
-    }
     lo |= r1 << 2u;
     /* nonce_lo: bits 8..39 */
     uint32_t r2 = m->nonce_lo;
@@ -1274,29 +1283,26 @@ proto_status_t proto_pack_joint(uint8_t node, const proto_joint_t *m, proto_fram
     hi |= (r2 & 0xFFFFu);
     /* valid: bits 48..50 */
     uint32_t r3 = m->valid;
-    if (r3 > 7u) {
+    /* fault: bits 51..53 */
+    uint32_t r4 = m->fault;
+    /* lagging: bits 54..54 */
+    uint32_t r5 = m->lagging;
+    if (((r3 >> 3u) | (r4 >> 3u) | (r5 >> 1u)) != 0u) {
         return PROTO_E_RANGE;
     }
     hi |= r3 << 16u;
-    /* fault: bits 51..53 */
-    uint32_t r4 = m->fault;
-    if (r4 > 7u) {
-        return PROTO_E_RANGE;
-    }
     hi |= r4 << 19u;
-    /* lagging: bits 54..54 */
-    uint32_t r5 = m->lagging;
-    if (r5 > 1u) {
-        return PROTO_E_RANGE;
-    }
     hi |= r5 << 22u;
     /* track_err: bits 56..63 */
     float v6 = m->track_err;
     float x6 = v6 / 0.002f;
-    if (!(x6 > -0.49999997f && x6 < 255.5f)) {
+    float t6 = x6 + 0.5f;
+    uint32_t b6;
+    memcpy(&b6, &t6, sizeof b6);
+    if (b6 - 0x33800000u > 0x0FFFFFFFu) {
         return isfinite(v6) ? PROTO_E_RANGE : PROTO_E_NOT_FINITE;
     }
-    uint32_t r6 = (uint32_t)(x6 + 0.5f);
+    uint32_t r6 = (uint32_t)t6;
     hi |= r6 << 24u;
     out->id = PROTO_ID(PROTO_FC_JOINT, node);
     out->len = 8u;

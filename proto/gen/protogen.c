@@ -476,10 +476,11 @@ static void write_busload(FILE *o)
  * Per message, straight-line C with every shift, mask, scale and limit a constant, doing what
  * the table engine (proto_pack.c) does in the same order, so that bytes, fields and status
  * come out the same (test_proto_gen checks it): pack takes the signals in table order and
- * stops at the first that is not finite or out of range; unpack checks id, flags, node id,
- * length, reserved bits, then every signal's range, and writes the output (padding zeroed,
- * as the engine's scratch copy does) only when all passed. Float signals compute in float
- * exactly as the engine does (divide by the scale, compare, round half away from zero). */
+ * stops at the first that is not finite or out of range (a run of integer signals, which can
+ * only be out of range, is tested at once: the answer is the same); unpack checks id, flags, node
+ * id, length, reserved bits, then every signal's range, and writes the output (padding zeroed, as
+ * the engine's scratch copy does) only when all passed. Float signals compute in float exactly as
+ * the engine does (divide by the scale, compare, round half away from zero). */
 
 /* "GAIT_CLOCK" -> "gait_clock" */
 static void c_lower(char *buf, size_t size, const char *name)
@@ -689,11 +690,36 @@ static void c_pack_signal(FILE *o, const proto_signal_desc_t *s, unsigned k)
         float lo = boundary(s, engine_takes_neg, -0.5f, -1);
         float top = (float)(int32_t)s->raw_max + (s->wraps ? 1.5f : 0.5f);
         float hi = boundary(s, engine_takes_pos, top, 1);
-        c_float(sc, sizeof sc, lo);
-        c_float(lim, sizeof lim, hi);
-        fprintf(o, "    if (!(x%u > %s && x%u < %s)) {\n", k, sc, k, lim);
-        fprintf(o, fail, k);
-        fprintf(o, "    uint32_t r%u = (uint32_t)(x%u + 0.5f);\n", k, k);
+        /* One comparison instead of two. t = x + 0.5 (in float) never falls as x grows, so
+         * the x taken, (lo, hi), give t in [t(first), t(last)] and every x refused a t
+         * outside it, as long as the rounding of x + 0.5 does not join a refused x with a
+         * taken one: t(lo) < t(first) and t(last) < t(hi). Those t are positive and finite,
+         * so their bits read as unsigned integers keep their order, and every t <= 0 (sign
+         * bit set), Inf or NaN has bits beyond them: one unsigned comparison of t's bits
+         * decides, NaN included, and the conversion takes t itself. */
+        float first = nextafterf(lo, INFINITY);
+        float last = nextafterf(hi, -INFINITY);
+        float t_first = first + 0.5f;
+        float t_last = last + 0.5f;
+        float t_lo = lo + 0.5f;
+        float t_hi = hi + 0.5f;
+        if (t_first > 0.0f && isfinite(t_last) && t_lo < t_first && t_hi > t_last) {
+            uint32_t b_first, b_last;
+            memcpy(&b_first, &t_first, sizeof b_first);
+            memcpy(&b_last, &t_last, sizeof b_last);
+            fprintf(o, "    float t%u = x%u + 0.5f;\n", k, k);
+            fprintf(o, "    uint32_t b%u;\n    memcpy(&b%u, &t%u, sizeof b%u);\n", k, k, k, k);
+            fprintf(o, "    if (b%u - 0x%08Xu > 0x%08Xu) {\n", k, (unsigned)b_first,
+                    (unsigned)(b_last - b_first));
+            fprintf(o, fail, k);
+            fprintf(o, "    uint32_t r%u = (uint32_t)t%u;\n", k, k);
+        } else {
+            c_float(sc, sizeof sc, lo);
+            c_float(lim, sizeof lim, hi);
+            fprintf(o, "    if (!(x%u > %s && x%u < %s)) {\n", k, sc, k, lim);
+            fprintf(o, fail, k);
+            fprintf(o, "    uint32_t r%u = (uint32_t)(x%u + 0.5f);\n", k, k);
+        }
         bool wrap_is_mask = s->wraps && (uint64_t)s->raw_max + 1u == (uint64_t)1 << s->bit_len;
         if (s->wraps && !wrap_is_mask) {
             fprintf(o, "    if (r%u == %lldu) {\n        r%u = 0u;\n    }\n", k,
@@ -751,6 +777,61 @@ static void c_pack_signal(FILE *o, const proto_signal_desc_t *s, unsigned k)
         (void)snprintf(v, sizeof v, "(uint32_t)r%u", k);
     }
     c_put(o, s, v);
+}
+
+/* Whether an integer signal's one check is raw < 2^width (its range all of its bits, its
+ * field wider, so raw >> width is 0 exactly when it is in range), and that width. */
+static bool c_mask_check(const proto_signal_desc_t *s, unsigned *width)
+{
+    if (s->ctype == PROTO_CT_F32 || s->raw_min != 0 || s->raw_max >= c_type_max(s->ctype)) {
+        return false;
+    }
+    uint64_t n = (uint64_t)s->raw_max + 1u;
+    if ((n & (n - 1u)) != 0u) {
+        return false;
+    }
+    *width = 0u;
+    while (((uint64_t)1 << *width) < n) {
+        (*width)++;
+    }
+    return true;
+}
+
+/* How many signals from k on c_mask_check takes, up to 4 (the test stays on one line).
+ * Such a run refuses with one status and nothing else is checked between its signals, so
+ * which of them is out of range does not change the answer: one test of the bits above
+ * each width (the OR of raw >> width) stands for all of them. */
+static unsigned c_mask_run(const proto_msg_desc_t *d, unsigned k)
+{
+    unsigned n = 0u;
+    unsigned w;
+    while (n < 4u && k + n < d->signal_count && c_mask_check(&d->signals[k + n], &w)) {
+        n++;
+    }
+    return n;
+}
+
+/* Packs the n signals from k on of a c_mask_run with its one test. */
+static void c_pack_mask_run(FILE *o, const proto_msg_desc_t *d, unsigned k, unsigned n)
+{
+    for (unsigned i = k; i < k + n; i++) {
+        const proto_signal_desc_t *s = &d->signals[i];
+        fprintf(o, "    /* %s: bits %u..%u */\n", s->name, (unsigned)s->start_bit,
+                (unsigned)(s->start_bit + s->bit_len - 1u));
+        fprintf(o, "    uint32_t r%u = m->%s;\n", i, s->field);
+    }
+    fputs("    if ((", o);
+    for (unsigned i = k; i < k + n; i++) {
+        unsigned w = 0u;
+        (void)c_mask_check(&d->signals[i], &w);
+        fprintf(o, "%s(r%u >> %uu)", i > k ? " | " : "", i, w);
+    }
+    fputs(") != 0u) {\n        return PROTO_E_RANGE;\n    }\n", o);
+    for (unsigned i = k; i < k + n; i++) {
+        char v[16];
+        (void)snprintf(v, sizeof v, "r%u", i);
+        c_put(o, &d->signals[i], v);
+    }
 }
 
 static void c_unpack_signal(FILE *o, const proto_signal_desc_t *s, unsigned k, unsigned dlc)
@@ -848,8 +929,15 @@ static void c_pack(FILE *o, const proto_msg_desc_t *d)
     if (uses_hi) {
         fputs("    uint32_t hi = 0u;\n", o);
     }
-    for (uint8_t k = 0; k < d->signal_count; k++) {
-        c_pack_signal(o, &d->signals[k], k);
+    for (unsigned k = 0; k < d->signal_count;) {
+        unsigned run = c_mask_run(d, k);
+        if (run >= 2u) {
+            c_pack_mask_run(o, d, k, run);
+            k += run;
+        } else {
+            c_pack_signal(o, &d->signals[k], k);
+            k++;
+        }
     }
     if (has_node) {
         fprintf(o, "    out->id = PROTO_ID(%s, node);\n", fc);

@@ -15,6 +15,15 @@
 #define LM_RARE
 #endif
 
+/* On a function of the steady tick path that the compiler keeps out of line because it has
+ * two callers: inlined, it costs no call, no spilled float registers and no argument moves
+ * (bench_node measures it). The results are the same either way. */
+#if defined(__GNUC__)
+#define LM_HOT __attribute__((always_inline)) inline
+#else
+#define LM_HOT inline
+#endif
+
 /* True when x is neither NaN nor +-Inf. Inline: it sits in every input check of the tick. */
 static inline bool lm_is_finite(float x)
 {

@@ -306,13 +306,14 @@ static uint8_t motion(node_core_t *c, float dt, float dt_out, uint64_t age, bool
     const float *q = node_leg_q(&c->leg);
     if (c->outputs_wanted && outputs_on && node_leg_q_valid(&c->leg)) {
         out->write = true;
+        float step = 0.0f; /* the largest joint step of this write (a NaN is never larger) */
         for (unsigned j = 0; j < HAL_JOINTS; j++) {
             out->q[j] = q[j];
-            float d = q[j] - c->st.joint_cmd[j];
-            d = d < 0.0f ? -d : d;
-            if (c->outputs_written && d > c->st.max_joint_step) {
-                c->st.max_joint_step = d;
-            }
+            float d = fabsf(q[j] - c->st.joint_cmd[j]);
+            step = d > step ? d : step;
+        }
+        if (c->outputs_written && step > c->st.max_joint_step) {
+            c->st.max_joint_step = step;
         }
         c->outputs_written = true;
     } else {

@@ -69,6 +69,8 @@ bool node_leg_setup(node_leg_t *leg, const param_values_t *p)
     leg->traj_cfg.neutral[0] = p->neutral_x;
     leg->traj_cfg.neutral[1] = p->neutral_y;
     leg->traj_cfg.height_rate_max = p->neutral_speed;
+    /* Checked once here (nothing else writes traj_cfg): the trajectory then skips it. */
+    leg->traj_cfg_ok = traj_check_config(&leg->traj_cfg) == TRAJ_OK;
     node_leg_default_cmd(p, &leg->cmd);
     leg->rate_hold = 1.0f;
     leg->mode = NODE_LEG_IDLE;
@@ -270,7 +272,18 @@ static void gait_step(node_leg_t *leg, const param_values_t *p, const node_leg_i
     }
     float rate = in->rate >= NODE_LEG_RATE_MIN ? in->rate : leg->rate_hold;
     float period = rate > 1.0f / NODE_LEG_PERIOD_MAX ? 1.0f / rate : NODE_LEG_PERIOD_MAX;
-    (void)traj_update(&leg->traj, &leg->traj_cfg, &leg->timing, in->cmd, period, in->dt, leg->foot);
+    /* Between transitions the timing is gait_leg_timing's, which always passes the trajectory's
+     * timing check, as does this period with a dt in range; a transition's is checked here.
+     * The configuration was checked once: the step without the checks. */
+    bool timing_ok = leg->in_transition ? traj_check_timing(&leg->timing, period, in->dt) == TRAJ_OK
+                                        : in->dt >= 0.0f && in->dt <= 1.0f;
+    if (timing_ok && leg->traj_cfg_ok) {
+        (void)traj_step(&leg->traj, &leg->traj_cfg, &leg->timing, in->cmd, period, in->dt,
+                        leg->foot);
+    } else {
+        (void)traj_update(&leg->traj, &leg->traj_cfg, &leg->timing, in->cmd, period, in->dt,
+                          leg->foot);
+    }
 }
 
 uint8_t node_leg_step(node_leg_t *leg, const param_values_t *p, const node_leg_input_t *in,

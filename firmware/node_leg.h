@@ -39,6 +39,7 @@ typedef struct node_leg {
     leg_geom_t geom;  /* written only by node_leg_setup */
     bool geom_sealed; /* node_leg_setup sealed geom: solved without the fingerprint check */
     traj_leg_config_t traj_cfg;
+    bool traj_cfg_ok; /* traj_cfg passed traj_check_config in node_leg_setup */
     traj_leg_t traj;
     traj_cmd_t cmd; /* command of an approach (its body height follows the input's) */
     /* Two gaits: gait[cur_slot] is the one followed (triggers in the leg clock frame); a plan

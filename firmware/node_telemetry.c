@@ -36,17 +36,20 @@ static void streams(node_core_t *c, uint64_t *next[STREAMS], uint32_t period[STR
     period[4] = joint_period(c);
 }
 
-/* The earliest deadline of a stream that is on (UINT64_MAX: all off). */
+static uint64_t sooner(uint64_t t, uint32_t period_ms, uint64_t next_us)
+{
+    return period_ms != 0u && next_us < t ? next_us : t;
+}
+
+/* The earliest deadline of a stream that is on (UINT64_MAX: all off); field by field, not
+ * through streams(): it runs in every tick that sends telemetry. */
 static void earliest(node_core_t *c)
 {
-    uint64_t *next[STREAMS];
-    uint32_t period[STREAMS];
-    streams(c, next, period);
-    uint64_t t = UINT64_MAX;
-    for (unsigned k = 0; k < STREAMS; k++) {
-        t = period[k] != 0u && *next[k] < t ? *next[k] : t;
-    }
-    c->next_tm_us = t;
+    uint64_t t = sooner(UINT64_MAX, c->p.leg_state_ms, c->next_ls_us);
+    t = sooner(t, c->p.foot_ms, c->next_foot_us);
+    t = sooner(t, c->p.heartbeat_ms, c->next_hb_us);
+    t = sooner(t, c->p.diag_ms, c->next_diag_us);
+    c->next_tm_us = sooner(t, joint_period(c), c->next_joint_us);
 }
 
 void node_telemetry_start(node_core_t *c)
@@ -158,7 +161,9 @@ static bool pack_foot(const node_core_t *c, proto_frame_t *f)
     m.y = lm_clamp(foot[1] - c->p.hip_y, -3.2768f, 3.2767f, &ok);
     m.z = lm_clamp(foot[2] - c->p.hip_z, -3.2768f, 3.2767f, &ok);
     m.stage = (uint8_t)node_leg_timing(&c->leg)->stage;
-    m.step_phase = lm_wrap01(node_leg_timing(&c->leg)->step_phase);
+    /* Already in [0, 1) but for a transition's rounding to 1: lm_wrap01 would return it + 0. */
+    float s = node_leg_timing(&c->leg)->step_phase;
+    m.step_phase = s >= 0.0f && s < 1.0f ? s + 0.0f : lm_wrap01(s);
     return proto_pack_foot((uint8_t)c->cfg.node_id, &m, f) == PROTO_OK;
 }
 

@@ -36,7 +36,7 @@ traj_status_t traj_cmd_check(const traj_cmd_t *cmd)
 /* cmd holds the very bits of the last accepted command. That one passed traj_cmd_check, a
  * function of the bits alone, so this one passes it too and copying it changes nothing: the
  * check runs only when the command changes (a held MOTION and no ramp: most ticks). */
-static bool traj_cmd_same(const traj_cmd_t *cmd, const traj_cmd_t *last)
+static LM_HOT bool traj_cmd_same(const traj_cmd_t *cmd, const traj_cmd_t *last)
 {
     _Static_assert(sizeof(traj_cmd_t) == 5u * sizeof(uint32_t), "traj_cmd_t has padding");
     uint32_t a[5];
@@ -183,7 +183,7 @@ traj_status_t traj_leg_init(traj_leg_t *st, const traj_leg_config_t *cfg, const 
 
 /* Finite where only finiteness is asked (|x| <= FLT_MAX), and ranges that refuse NaN and Inf
  * themselves elsewhere, as in traj_cmd_check. */
-static bool traj_timing_valid(const gait_timing_t *tm, float period_s, float dt_s)
+static LM_HOT bool traj_timing_valid(const gait_timing_t *tm, float period_s, float dt_s)
 {
     return fabsf(tm->step_phase) <= FLT_MAX && tm->duty > 0.0f && tm->duty <= 1.0f &&
            tm->step_cycles > 0.0f && tm->step_cycles <= FLT_MAX && tm->progress >= 0.0f &&
@@ -229,39 +229,39 @@ static void traj_transfer_point(traj_leg_t *st, const traj_leg_config_t *cfg, fl
     st->foot[2] = -st->height + st->step_height * bump;
 }
 
-traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const gait_timing_t *tm,
-                          const traj_cmd_t *cmd, float period_s, float dt_s, float foot_out[3])
+traj_status_t traj_check_config(const traj_leg_config_t *cfg)
 {
-    if (foot_out == NULL || st == NULL) {
-        return TRAJ_ERR_NULL;
-    }
-    if (cfg == NULL || tm == NULL) {
-        traj_copy_out(st, foot_out);
-        return TRAJ_ERR_NULL;
-    }
-    if (traj_config_check(cfg) != TRAJ_OK) {
-        traj_copy_out(st, foot_out);
-        return TRAJ_ERR_CONFIG;
-    }
-    traj_status_t status = TRAJ_OK;
-    if (!st->started) {
-        traj_status_t s = traj_leg_init(st, cfg, cmd);
-        if (s != TRAJ_OK) {
-            traj_copy_out(st, foot_out);
-            return s;
-        }
-    } else if (cmd == NULL || !traj_cmd_same(cmd, &st->cmd)) {
-        if (traj_cmd_check(cmd) == TRAJ_OK) {
-            st->cmd = *cmd;
-        } else {
-            status = TRAJ_ERR_COMMAND;
-        }
-    }
-    if (!traj_timing_valid(tm, period_s, dt_s)) {
-        traj_copy_out(st, foot_out);
-        return TRAJ_ERR_TIMING;
-    }
+    return traj_config_check(cfg);
+}
 
+traj_status_t traj_check_timing(const gait_timing_t *tm, float period_s, float dt_s)
+{
+    if (tm == NULL) {
+        return TRAJ_ERR_NULL;
+    }
+    return traj_timing_valid(tm, period_s, dt_s) ? TRAJ_OK : TRAJ_ERR_TIMING;
+}
+
+/* The start on the first update, and a changed command checked and taken (or refused). */
+static LM_HOT traj_status_t traj_take_cmd(traj_leg_t *st, const traj_leg_config_t *cfg,
+                                          const traj_cmd_t *cmd)
+{
+    if (!st->started) {
+        return traj_leg_init(st, cfg, cmd);
+    }
+    if (cmd == NULL || !traj_cmd_same(cmd, &st->cmd)) {
+        if (traj_cmd_check(cmd) != TRAJ_OK) {
+            return TRAJ_ERR_COMMAND;
+        }
+        st->cmd = *cmd;
+    }
+    return TRAJ_OK;
+}
+
+/* The body height, the stage change and the foot for this tick, on checked input. */
+static LM_HOT void traj_advance(traj_leg_t *st, const traj_leg_config_t *cfg,
+                                const gait_timing_t *tm, float period_s, float dt_s)
+{
     /* Body height: rate limited so the support feet never jump. */
     float max_dh = cfg->height_rate_max * dt_s;
     float dh = st->cmd.body_height - st->height;
@@ -318,6 +318,49 @@ traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const ga
         }
     }
     st->stage = tm->stage;
+}
+/* traj_update after its checks; inlined in both, so that the node's step (one caller) is
+ * inlined in turn. timing_ok false: the command is taken and the foot held. */
+static LM_HOT traj_status_t traj_run(traj_leg_t *st, const traj_leg_config_t *cfg,
+                                     const gait_timing_t *tm, const traj_cmd_t *cmd, float period_s,
+                                     float dt_s, float foot_out[3], bool timing_ok)
+{
+    bool starting = !st->started;
+    traj_status_t status = traj_take_cmd(st, cfg, cmd);
+    if (starting && status != TRAJ_OK) {
+        traj_copy_out(st, foot_out);
+        return status;
+    }
+    if (!timing_ok) {
+        traj_copy_out(st, foot_out);
+        return TRAJ_ERR_TIMING;
+    }
+    traj_advance(st, cfg, tm, period_s, dt_s);
     traj_copy_out(st, foot_out);
     return status;
+}
+
+traj_status_t traj_step(traj_leg_t *st, const traj_leg_config_t *cfg, const gait_timing_t *tm,
+                        const traj_cmd_t *cmd, float period_s, float dt_s, float foot_out[3])
+{
+    return traj_run(st, cfg, tm, cmd, period_s, dt_s, foot_out, true);
+}
+
+traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const gait_timing_t *tm,
+                          const traj_cmd_t *cmd, float period_s, float dt_s, float foot_out[3])
+{
+    if (foot_out == NULL || st == NULL) {
+        return TRAJ_ERR_NULL;
+    }
+    if (cfg == NULL || tm == NULL) {
+        traj_copy_out(st, foot_out);
+        return TRAJ_ERR_NULL;
+    }
+    if (traj_config_check(cfg) != TRAJ_OK) {
+        traj_copy_out(st, foot_out);
+        return TRAJ_ERR_CONFIG;
+    }
+    /* Bad timing holds the foot, but the command is still taken (or the start refused). */
+    return traj_run(st, cfg, tm, cmd, period_s, dt_s, foot_out,
+                    traj_timing_valid(tm, period_s, dt_s));
 }

@@ -85,6 +85,20 @@ traj_status_t traj_cmd_check(const traj_cmd_t *cmd);
 traj_status_t traj_update(traj_leg_t *st, const traj_leg_config_t *cfg, const gait_timing_t *tm,
                           const traj_cmd_t *cmd, float period_s, float dt_s, float foot_out[3]);
 
+/* traj_update's check of a configuration: TRAJ_ERR_NULL, TRAJ_ERR_CONFIG or TRAJ_OK. */
+traj_status_t traj_check_config(const traj_leg_config_t *cfg);
+
+/* traj_update's check of a timing, period and dt: TRAJ_ERR_NULL, TRAJ_ERR_TIMING or TRAJ_OK.
+ * Whatever gait_leg_timing writes passes it with a period in (0, FLT_MAX] and dt in [0, 1]. */
+traj_status_t traj_check_timing(const gait_timing_t *tm, float period_s, float dt_s);
+
+/* traj_update for a caller that holds st, cfg, tm, cmd and foot_out non-NULL, has seen cfg
+ * pass traj_check_config and passes what passes traj_check_timing (the node's leg between
+ * transitions): the same state, foot and status, bit for bit, without checking them again
+ * (tests/target/test_fast_paths). Undefined for input that breaks those promises. */
+traj_status_t traj_step(traj_leg_t *st, const traj_leg_config_t *cfg, const gait_timing_t *tm,
+                        const traj_cmd_t *cmd, float period_s, float dt_s, float foot_out[3]);
+
 /* Moves a ground point p (body frame, x y) by the body motion of cmd over dt_s: the exact
  * solution of p' = -v - w x p for a constant command. Used by the support stage and tests. */
 void traj_ground_flow(const traj_cmd_t *cmd, float dt_s, const float p[2], float out[2]);

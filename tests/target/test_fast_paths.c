@@ -22,6 +22,8 @@
  *   - gclock_sample's range check without finiteness tests against the form with them;
  *   - traj_update's command check, run only when the command's bits change, against the
  *     status of a check every tick;
+ *   - traj_step, traj_update without its configuration and timing checks, against
+ *     traj_update on gait_leg_timing's timings (which always pass the check);
  *   - leg_ik_solve_sealed, which takes the caller's word for the seal, against leg_ik_solve
  *     (status and angles bit for bit) on sealed geometries over a grid of goals, out of reach
  *     and non-finite ones included;
@@ -857,6 +859,80 @@ static void traj_command_cache_matches(void **state)
                   n, repeats, refused);
 }
 
+/* traj_step, the node's update between transitions, against traj_update: whatever
+ * gait_leg_timing writes (any trigger, duty and phase, non-finite ones included) passes the
+ * timing check with any period in (0, FLT_MAX] and dt in [0, 1]; and on such input, with a
+ * configuration that passed traj_check_config, the two give the same status, state bytes and
+ * foot bits over sequences of good, repeated, bad and NULL commands from a fresh state (the
+ * start) on. */
+static void traj_step_matches_update(void **state)
+{
+    (void)state;
+    uint32_t x = 71u;
+    unsigned checked = 0;
+    for (unsigned k = 0; k < 200000u / (unsigned)LEG_TEST_SCALE + 2000u; k++) {
+        gait_leg_t leg = {pick(&x), pick(&x)};
+        if ((lcg(&x) >> 30) != 0u) {
+            leg.trigger = (float)(lcg(&x) >> 8) * 0x1p-24f;
+            leg.duty = (float)((lcg(&x) >> 8) + 1u) * 0x1p-24f;
+        }
+        gait_timing_t tm;
+        gait_leg_timing(leg, (lcg(&x) >> 29) == 0u ? pick(&x) : float_of(lcg(&x)), &tm);
+        float period = (lcg(&x) >> 31) != 0u ? FLT_MAX : (float)((lcg(&x) >> 8) + 1u) * 0x1p-20f;
+        float dt = (float)(lcg(&x) % 1001u) * 1e-3f;
+        assert_int_equal(traj_check_timing(&tm, period, dt), TRAJ_OK);
+        checked++;
+    }
+    const traj_cmd_t good = {0.1f, -0.05f, 0.2f, 0.28f, 0.05f};
+    unsigned n = 0;
+    unsigned refused = 0;
+    for (unsigned run = 0; run < 60u; run++) {
+        traj_leg_config_t cfg = {{0.3f * (float)(lcg(&x) % 100u) * 0.01f - 0.15f, 0.2f},
+                                 0.02f + (float)(lcg(&x) % 100u) * 0.01f};
+        assert_int_equal(traj_check_config(&cfg), TRAJ_OK);
+        gait_leg_t leg = {(float)(lcg(&x) % 97u) / 97.0f, 0.5f + (float)(lcg(&x) % 50u) * 0.01f};
+        traj_leg_t a;
+        traj_leg_t b;
+        memset(&a, 0, sizeof a);
+        memset(&b, 0, sizeof b);
+        traj_cmd_t c = good;
+        float phase = 0.0f;
+        for (unsigned t = 0; t < 4000u / (unsigned)LEG_TEST_SCALE + 200u; t++) {
+            uint32_t r = lcg(&x) >> 28;
+            const traj_cmd_t *cp = &c;
+            if (r == 0u) {
+                cp = NULL;
+            } else if (r <= 2u) {
+                float *f[5] = {&c.vx, &c.vy, &c.yaw_rate, &c.body_height, &c.step_height};
+                unsigned i = lcg(&x) % 5u;
+                *f[i] = (lcg(&x) >> 31) != 0u ? pick(&x) : *f[i] + 1e-3f;
+            } else if (r == 3u) {
+                c = good;
+            }
+            float dt = (lcg(&x) >> 30) == 0u ? (float)(lcg(&x) % 3u) * 0.5f : 0.001f;
+            float rate = 0.5f + (float)(lcg(&x) % 30u) * 0.1f;
+            phase = lm_wrap01(phase + rate * dt);
+            gait_timing_t tm;
+            gait_leg_timing(leg, phase, &tm);
+            float fa[3];
+            float fb[3];
+            traj_status_t sa = traj_update(&a, &cfg, &tm, cp, 1.0f / rate, dt, fa);
+            traj_status_t sb = traj_step(&b, &cfg, &tm, cp, 1.0f / rate, dt, fb);
+            if (sa != sb || memcmp(&a, &b, sizeof a) != 0 || memcmp(fa, fb, sizeof fa) != 0) {
+                fail_msg("run %u tick %u: traj_update %d, traj_step %d, foot %.9g/%.9g %.9g/%.9g",
+                         run, t, (int)sa, (int)sb, (double)fa[0], (double)fb[0], (double)fa[2],
+                         (double)fb[2]);
+            }
+            refused += sa != TRAJ_OK;
+            n++;
+        }
+    }
+    assert_true(refused > n / 50u && refused < n / 2u);
+    print_message("traj_step: %u gait timings pass the timing check; %u updates (%u refused "
+                  "commands or starts), identical to traj_update\n",
+                  checked, n, refused);
+}
+
 static void ik_sealed_matches_solve(void **state)
 {
     (void)state;
@@ -966,6 +1042,7 @@ int main(void)
         cmocka_unit_test(step_toward_matches),
         cmocka_unit_test(clock_sample_range_matches),
         cmocka_unit_test(traj_command_cache_matches),
+        cmocka_unit_test(traj_step_matches_update),
         cmocka_unit_test(ik_sealed_matches_solve),
         cmocka_unit_test(build_over_matches_build),
     };

@@ -184,7 +184,7 @@ static void can_changed(node_core_t *c, const node_sense_t *in)
  * the controller is error-active again (ERROR_WARNING is error-active with a counter above
  * 96) and its EMCY has gone out: the recovery the node asks for ends it, and DIAG keeps the
  * count. */
-static void watch_can(node_core_t *c, const node_sense_t *in, node_actions_t *out)
+LM_RARE static void watch_can_change(node_core_t *c, const node_sense_t *in, node_actions_t *out)
 {
     if (in->can != (hal_can_state_t)c->can_prev || in->can_seen != 0u) {
         can_changed(c, in);
@@ -208,6 +208,19 @@ static void watch_can(node_core_t *c, const node_sense_t *in, node_actions_t *ou
             out->rare |= NODE_ACT_RECOVER;
             c->next_recover_us = c->now_us + NODE_RECOVER_US;
         }
+    }
+}
+
+static void watch_can(node_core_t *c, const node_sense_t *in, node_actions_t *out)
+{
+    /* Most ticks: on the bus, no change, no bit held. watch_can_change would then only set
+     * the link up: every other branch of it tests a change, a held bit or a state above
+     * ERROR_WARNING. */
+    if (in->can <= HAL_CAN_ERROR_WARNING && in->can == (hal_can_state_t)c->can_prev &&
+        in->can_seen == 0u && (c->err_hold & (NODE_ERR_CAN_DOWN | NODE_ERR_CAN_BUS_OFF)) == 0u) {
+        c->link_down = false;
+    } else {
+        watch_can_change(c, in, out);
     }
     if (in->rx_overflow != c->st.rx_overflow) {
         c->st.rx_overflow = in->rx_overflow;

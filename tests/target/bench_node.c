@@ -65,7 +65,19 @@ static void ik_solve_cost(void **state)
     assert_true(ok > (uint32_t)ITERATIONS / 2u); /* the grid lies in the workspace */
 }
 
-/* Telemetry packing: what a tick that sends LEG_STATE and FOOT adds to a quiet one. */
+/* Called through these, the packs are not inlined into the loops below, where constant
+ * fields would let the compiler fold their checks away (a FOOT pack measured 25 that way). */
+static proto_status_t (*volatile pack_leg_state_fn)(uint8_t, const proto_leg_state_t *,
+                                                    proto_frame_t *) = proto_pack_leg_state;
+static proto_status_t (*volatile pack_foot_fn)(uint8_t, const proto_foot_t *,
+                                               proto_frame_t *) = proto_pack_foot;
+static proto_status_t (*volatile pack_clock_fn)(const proto_gait_clock_t *,
+                                                proto_frame_t *) = proto_pack_gait_clock;
+static proto_status_t (*volatile unpack_clock_fn)(const proto_frame_t *,
+                                                  proto_gait_clock_t *) = proto_unpack_gait_clock;
+
+/* Telemetry packing: what a tick that sends LEG_STATE and FOOT adds to a quiet one (each call
+ * through a function pointer, as the node's tick does not inline them either). */
 static void telemetry_pack_cost(void **state)
 {
     (void)state;
@@ -75,21 +87,21 @@ static void telemetry_pack_cost(void **state)
     uint64_t t0 = bench_now();
     for (int i = 0; i < ITERATIONS; i++) {
         proto_leg_state_t m = {{0.1f * (float)(i % 7), -0.5f, 1.2f}, 3, 1, 0, 0};
-        ok += proto_pack_leg_state(1, &m, &f) == PROTO_OK;
+        ok += pack_leg_state_fn(1, &m, &f) == PROTO_OK;
     }
     uint64_t leg = bench_units(bench_now() - t0 - overhead);
     t0 = bench_now();
     for (int i = 0; i < ITERATIONS; i++) {
         proto_foot_t m = {0.05f, 0.1f * (float)(i % 3), -0.3f, 1, 0.25f};
-        ok += proto_pack_foot(1, &m, &f) == PROTO_OK;
+        ok += pack_foot_fn(1, &m, &f) == PROTO_OK;
     }
     uint64_t foot = bench_units(bench_now() - t0 - overhead);
     t0 = bench_now();
     proto_gait_clock_t gc;
     for (int i = 0; i < ITERATIONS; i++) {
         proto_gait_clock_t m = {0.001f * (float)(i % 997), 1.0f, (uint16_t)i, 1, 1};
-        ok += proto_pack_gait_clock(&m, &f) == PROTO_OK;
-        ok += proto_unpack_gait_clock(&f, &gc) == PROTO_OK;
+        ok += pack_clock_fn(&m, &f) == PROTO_OK;
+        ok += unpack_clock_fn(&f, &gc) == PROTO_OK;
     }
     uint64_t clock = bench_units(bench_now() - t0 - overhead);
     print_message("bench_node: proto_pack_leg_state      %8lu %s/call\n",

@@ -7,3 +7,10 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(legfw PUBLIC m)
 endif()
 leg_embedded_flags(legfw)
+# On the boards, the tick's two files with its fixed three-joint loops (and the leg's
+# plan loops) get their loops peeled: the walking tick is about 23 instructions cheaper, a
+# gait switch's worst tick about 80, for about 0.8 KB of flash (tests/target bench_node;
+# firmware/README.md, "Cost of one node"). Peeling changes no result, only the code's shape.
+if(CMAKE_CROSSCOMPILING)
+  set_source_files_properties(node_decide.c node_leg.c PROPERTIES COMPILE_OPTIONS -fpeel-loops)
+endif()

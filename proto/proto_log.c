@@ -3,10 +3,7 @@
 #include <string.h>
 
 #include "proto_log.h"
-
-#if defined(__SSE2__) && defined(__x86_64__)
-#include <emmintrin.h>
-#endif
+#include "proto_log_fast.h"
 
 const char *proto_log_status_text(proto_log_status_t st)
 {
@@ -88,32 +85,15 @@ static bool is_ctrl(char c)
     return u < 0x20u || u >= 0x7Fu;
 }
 
-/* Eight ASCII digits at once (SWAR), for the timestamps every line starts with. The word is
- * loaded little-endian, so the first digit is the lowest byte. */
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-#define LOG_SWAR 1
-static uint64_t load8(const char *p)
-{
-    uint64_t w;
-    memcpy(&w, p, sizeof w);
-    return w;
-}
-
+/* Eight ASCII digits at once (SWAR, load8 and value8 in proto_log_fast.h), for the timestamps
+ * every line starts with. */
+#if LOG_SWAR
 /* true when all eight bytes are '0'..'9': high nibble 3, and low nibble + 6 stays below 16 */
 static bool all_digits8(uint64_t w)
 {
     const uint64_t hi = 0xF0F0F0F0F0F0F0F0u;
     const uint64_t three = 0x3030303030303030u;
     return (w & hi) == three && ((w + 0x0606060606060606u) & hi) == three;
-}
-
-/* The value of eight digits: pairs, then quads, then the whole (no lane ever carries). */
-static uint32_t value8(uint64_t w)
-{
-    w -= 0x3030303030303030u;
-    w = (w * 10u + (w >> 8)) & 0x00FF00FF00FF00FFu;   /* 2-digit lanes in bytes 0, 2, 4, 6 */
-    w = (w * 100u + (w >> 16)) & 0x0000FFFF0000FFFFu; /* 4-digit lanes in bits 0 and 32 */
-    return (uint32_t)((w & 0xFFFFu) * 10000u + (w >> 32));
 }
 
 /* One flag bit (0x80) per byte of w that is zero. Exact for the lowest such byte; above it
@@ -142,19 +122,11 @@ static size_t name_len8(uint64_t w)
     uint64_t high = w & 0x8080808080808080u;
     return ((low | del | high) & keep) == 0u ? len : 0u;
 }
-#else
-#define LOG_SWAR 0
 #endif
 
 static bool is_digit(char c)
 {
     return (unsigned char)(c - '0') <= 9u;
-}
-
-static bool fd_len_ok(size_t n)
-{
-    return n <= 8u || n == 12u || n == 16u || n == 20u || n == 24u || n == 32u || n == 48u ||
-           n == 64u;
 }
 
 /* Parses hex bytes with optional '.' separators from s[*i] up to end or a space / '_'. */
@@ -516,267 +488,14 @@ static bool parse_fast_exact(const char *buf, size_t avail, proto_log_frame_t *o
     return true;
 }
 
-#if LOG_SWAR && defined(__SSE2__) && defined(__x86_64__)
-#define LOG_FAST_SSE2 1
-/* The fast path reads whole 16-byte blocks past the bytes it decides on; every read stays
- * below this many bytes from the line start (the longest line it accepts is 191 characters,
- * the last block it reads starts at 176). */
-#define FAST_WINDOW 256u
-
-static __m128i load16(const char *s)
-{
-    return _mm_loadu_si128((const __m128i *)(const void *)s);
-}
-
-/* A bit per byte of the 64 in b that equals c or d (bit k for byte k). */
-static uint64_t eq_mask64(const __m128i b[4], char c, char d)
-{
-    __m128i vc = _mm_set1_epi8(c);
-    __m128i vd = _mm_set1_epi8(d);
-    uint64_t m = 0;
-    for (unsigned k = 0; k < 4u; k++) {
-        __m128i eq = _mm_or_si128(_mm_cmpeq_epi8(b[k], vc), _mm_cmpeq_epi8(b[k], vd));
-        m |= (uint64_t)(unsigned)_mm_movemask_epi8(eq) << (16u * k);
-    }
-    return m;
-}
-
-/* A bit per hex digit among the sixteen characters at s, and in *nib their nibble values
- * (meaningless where the character is not hex). Bytes of 0x80 and above compare as negative,
- * so they fall outside both ranges. */
-static unsigned hex16(const char *s, __m128i *nib)
-{
-    __m128i x = load16(s);
-    __m128i digit = _mm_and_si128(_mm_cmpgt_epi8(x, _mm_set1_epi8('0' - 1)),
-                                  _mm_cmplt_epi8(x, _mm_set1_epi8('9' + 1)));
-    __m128i lower = _mm_or_si128(x, _mm_set1_epi8(0x20));
-    __m128i alpha = _mm_and_si128(_mm_cmpgt_epi8(lower, _mm_set1_epi8('a' - 1)),
-                                  _mm_cmplt_epi8(lower, _mm_set1_epi8('f' + 1)));
-    *nib =
-        _mm_add_epi8(_mm_and_si128(x, _mm_set1_epi8(0x0F)), _mm_and_si128(alpha, _mm_set1_epi8(9)));
-    return (unsigned)_mm_movemask_epi8(_mm_or_si128(digit, alpha));
-}
-
-/* The hex digits at the start of a hex16 mask: 0..16. */
-static size_t hex_prefix(unsigned mask)
-{
-    return (size_t)__builtin_ctz(~mask | 0x10000u);
-}
-
-/* The first `digits` (0..16, even) hex digits at s as bytes into data[0..7]; the bytes past
- * them are written as zeros. false when one of them is not a hex digit. */
-static bool hex_bytes16(const char *s, uint8_t *data, size_t digits)
-{
-    const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    __m128i nib;
-    if (hex_prefix(hex16(s, &nib)) < digits) {
-        return false;
-    }
-    nib = _mm_and_si128(nib, _mm_cmplt_epi8(lane, _mm_set1_epi8((char)digits)));
-    /* (first << 4) | second in each 16-bit lane, then the lanes narrowed to bytes */
-    __m128i pairs = _mm_or_si128(_mm_slli_epi16(_mm_and_si128(nib, _mm_set1_epi16(0xFF)), 4),
-                                 _mm_srli_epi16(nib, 8));
-    _mm_storel_epi64((__m128i *)(void *)data, _mm_packus_epi16(pairs, pairs));
-    return true;
-}
-
-/* Eight nibbles (the first in byte 0) to the four bytes they spell, the first in bits 0..7. */
-static uint32_t nibbles_to_bytes(uint64_t v)
-{
-    v = ((v << 4) | (v >> 8)) & 0x00FF00FF00FF00FFu;
-    v = (v | (v >> 8)) & 0x0000FFFF0000FFFFu;
-    return (uint32_t)(v | (v >> 16));
-}
-
-/* The value of n (8..16) decimal digits at s, known to be digits: eight at once, then the
- * rest one by one (a log's seconds keep their length, so the loop is well predicted). */
-static uint64_t decimal_8_16(const char *s, size_t n)
-{
-    uint64_t v = value8(load8(s));
-    for (size_t k = 8u; k < n; k++) {
-        v = v * 10u + (uint64_t)(s[k] - '0');
-    }
-    return v;
-}
-
-/* The fast path on a window of FAST_WINDOW bytes. The field boundaries (the two spaces, the
- * '#', the newline) come from masks over the line's first 64 bytes, so each field is parsed
- * from the line start rather than after the one before it, and the next line's start is
- * known early. The common forms are accepted; anything else (a '.' or '_' in the data, seconds
- * outside 8..16 digits, a bad line) is left to the exact path by returning false. */
-static bool parse_fast_sse2(const char *s, proto_log_frame_t *f, size_t *line_len)
-{
-    static const proto_log_frame_t zero; /* copied rather than memset: a few wide stores */
-    memcpy(f, &zero, sizeof *f);
-    __m128i b[4] = {load16(s), load16(s + 16), load16(s + 32), load16(s + 48)};
-    /* the spaces and '#'s in one mask: the first two must be the spaces, the third the '#'
-     * (an interface name with a '#' in it goes to the exact path) */
-    uint64_t marks = eq_mask64(b, ' ', '#');
-    uint64_t newlines = eq_mask64(b, '\n', '\n');
-    size_t end;
-    if (newlines != 0u) {
-        end = (size_t)__builtin_ctzll(newlines);
-    } else {
-        /* a long FD line: its end in the next two blocks of 64 */
-        __m128i c[4] = {load16(s + 64), load16(s + 80), load16(s + 96), load16(s + 112)};
-        __m128i d[4] = {load16(s + 128), load16(s + 144), load16(s + 160), load16(s + 176)};
-        uint64_t nl1 = eq_mask64(c, '\n', '\n');
-        uint64_t nl2 = eq_mask64(d, '\n', '\n');
-        if (nl1 != 0u) {
-            end = 64u + (size_t)__builtin_ctzll(nl1);
-        } else if (nl2 != 0u) {
-            end = 128u + (size_t)__builtin_ctzll(nl2);
-        } else {
-            return false;
-        }
-    }
-    size_t sp1 = (size_t)__builtin_ctzll(marks | 0x8000000000000000u);
-    marks &= marks - 1u;
-    size_t sp2 = (size_t)__builtin_ctzll(marks | 0x8000000000000000u);
-    marks &= marks - 1u;
-    size_t hash = (size_t)__builtin_ctzll(marks | 0x8000000000000000u);
-    if ((s[sp1] != ' ') | (s[sp2] != ' ') | (s[hash] != '#') | (sp2 >= 48u) | (hash >= end)) {
-        return false;
-    }
-
-    /* (seconds.fraction): 8..16 digits of seconds, 6 or 9 decimals */
-    const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    if (sp1 == 19u && s[11] == '.' && s[18] == ')') {
-        /* candump's own form, 10 digits and 6 decimals: the sixteen digits side by side in one
-         * vector, in pairs, then in fours (S1-4, S5-8, S9 S10 F1 F2, F3-6) */
-        __m128i sec_part = _mm_cmplt_epi8(lane, _mm_set1_epi8(10));
-        __m128i d = _mm_or_si128(_mm_and_si128(sec_part, load16(s + 1)),
-                                 _mm_andnot_si128(sec_part, load16(s + 2)));
-        __m128i is_digit16 = _mm_and_si128(_mm_cmpgt_epi8(d, _mm_set1_epi8('0' - 1)),
-                                           _mm_cmplt_epi8(d, _mm_set1_epi8('9' + 1)));
-        if (_mm_movemask_epi8(is_digit16) != 0xFFFF) {
-            return false;
-        }
-        d = _mm_sub_epi8(d, _mm_set1_epi8('0'));
-        __m128i pairs = _mm_add_epi16(
-            _mm_mullo_epi16(_mm_and_si128(d, _mm_set1_epi16(0xFF)), _mm_set1_epi16(10)),
-            _mm_srli_epi16(d, 8));
-        __m128i fours = _mm_madd_epi16(pairs, _mm_setr_epi16(100, 1, 100, 1, 100, 1, 100, 1));
-        uint32_t q[4];
-        _mm_storeu_si128((__m128i *)(void *)q, fours);
-        f->ts_sec = (uint64_t)q[0] * 1000000u + (uint64_t)q[1] * 100u + q[2] / 100u;
-        f->ts_nsec = ((q[2] % 100u) * 10000u + q[3]) * 1000u;
-        f->ts_digits = 6;
-    } else {
-        __m128i ts0 = b[0], ts1 = b[1];
-        uint32_t digits =
-            (uint32_t)_mm_movemask_epi8(
-                _mm_and_si128(_mm_cmpgt_epi8(ts0, _mm_set1_epi8('0' - 1)),
-                              _mm_cmplt_epi8(ts0, _mm_set1_epi8('9' + 1)))) |
-            (uint32_t)_mm_movemask_epi8(_mm_and_si128(_mm_cmpgt_epi8(ts1, _mm_set1_epi8('0' - 1)),
-                                                      _mm_cmplt_epi8(ts1, _mm_set1_epi8('9' + 1))))
-                << 16;
-        size_t sec_digits = (size_t)__builtin_ctz(~(digits >> 1));
-        size_t dot = 1u + sec_digits;
-        size_t frac_digits = sp1 - 2u - dot; /* wraps to a huge value when sp1 is too early */
-        if (sec_digits < 8u || sec_digits > 16u || s[dot] != '.' || s[sp1 - 1u] != ')' ||
-            (frac_digits != 6u && frac_digits != 9u)) {
-            return false;
-        }
-        uint32_t frac_mask = (1u << frac_digits) - 1u;
-        if (((digits >> (dot + 1u)) & frac_mask) != frac_mask) {
-            return false;
-        }
-        f->ts_sec = decimal_8_16(s + 1, sec_digits);
-        if (frac_digits == 6u) {
-            f->ts_nsec = value8((load8(s + dot + 1u) << 16) | 0x3030u) * 1000u;
-        } else {
-            f->ts_nsec = value8(load8(s + dot + 1u)) * 10u + (uint32_t)(s[dot + 9u] - '0');
-        }
-        f->ts_digits = (uint8_t)frac_digits;
-    }
-
-    /* interface: 1..15 printable characters between the spaces */
-    size_t name_len = sp2 - sp1 - 1u;
-    __m128i name = load16(s + sp1 + 1u);
-    __m128i in_name = _mm_cmplt_epi8(lane, _mm_set1_epi8((char)name_len));
-    __m128i ctrl = _mm_or_si128(_mm_cmplt_epi8(name, _mm_set1_epi8(0x20)),
-                                _mm_cmpeq_epi8(name, _mm_set1_epi8(0x7F)));
-    if (name_len == 0u || name_len >= PROTO_LOG_IFNAME ||
-        _mm_movemask_epi8(_mm_and_si128(ctrl, in_name)) != 0) {
-        return false;
-    }
-    _mm_storeu_si128((__m128i *)(void *)f->iface, _mm_and_si128(name, in_name));
-
-    /* id: 3 or 8 hex digits up to the '#' */
-    size_t id_start = sp2 + 1u;
-    size_t id_digits = hash - id_start;
-    __m128i nib;
-    size_t id_hex = hex_prefix(hex16(s + id_start, &nib));
-    uint32_t id = __builtin_bswap32(nibbles_to_bytes((uint64_t)_mm_cvtsi128_si64(nib)));
-    size_t id_shift = 4u * (8u - (id_digits < 8u ? id_digits : 8u)); /* 32 for no digits */
-    id = (uint32_t)((uint64_t)id >> id_shift);
-    /* From here on the forms are told apart with flags rather than branches: a mixed log's
-     * lines alternate between them at random, which branches would mispredict. */
-    bool ext = id_digits == 8u;
-    bool ok = id_hex == id_digits;
-    ok &= ((id_digits == 3u) & (id <= 0x7FFu)) | (ext & ((id & 0xC0000000u) == 0u));
-    uint32_t err = (uint32_t)ext & (id >> 29);         /* CAN_ERR_FLAG: an error frame */
-    f->flags = (uint8_t)((uint32_t)ext << (2u * err)); /* PROTO_LOG_EXT or PROTO_LOG_ERR */
-    f->id = id & ~(err << 29);
-
-    /* the line end: "\n" or "\r\n", after an optional " R" / " T" */
-    size_t stop = end - (s[end - 1u] == '\r');
-    char dir = s[stop - 1u];
-    bool has_dir = (s[stop - 2u] == ' ') & ((dir == 'R') | (dir == 'T'));
-    f->dir = (char)(dir & -(int)has_dir);
-    stop -= (size_t)has_dir * 2u;
-
-    if (!ok) {
-        return false;
-    }
-
-    /* payload after the '#', up to stop */
-    size_t p = hash + 1u;
-    size_t n = stop - p; /* wraps to a huge value when stop is short: refused below */
-    char c = s[p];
-    if (c == '#') {
-        uint8_t fl = hexval(s[p + 1u]);
-        n -= 2u;
-        p += 2u;
-        if (err != 0u || stop < p || fl > 0xFu || (n & 1u) != 0u || !fd_len_ok(n / 2u)) {
-            return false;
-        }
-        f->flags |= PROTO_LOG_FD;
-        f->fd_flags = fl;
-        for (size_t k = 0; k < n; k += 16u) {
-            if (!hex_bytes16(s + p + k, f->data + k / 2u, n - k < 16u ? n - k : 16u)) {
-                return false;
-            }
-        }
-        f->len = (uint8_t)(n / 2u);
-    } else if ((c | 0x20) == 'r') {
-        f->flags |= PROTO_LOG_RTR;
-        unsigned rtr_len = (unsigned)(unsigned char)(s[p + 1u] - '0');
-        if (n == 2u && rtr_len <= 8u) {
-            f->len = (uint8_t)rtr_len;
-        } else if (n != 1u) {
-            return false;
-        }
-    } else {
-        if (n > 16u || (n & 1u) != 0u || !hex_bytes16(s + p, f->data, n)) {
-            return false;
-        }
-        f->len = (uint8_t)(n / 2u);
-    }
-    *line_len = end;
-    return true;
-}
-#endif
-
 bool proto_log_parse_fast(const char *buf, size_t avail, proto_log_frame_t *out, size_t *line_len)
 {
     if (buf == NULL || out == NULL || line_len == NULL || avail == 0u || buf[0] != '(') {
         return false;
     }
 #if LOG_FAST_SSE2
-    if (avail >= FAST_WINDOW) {
-        return parse_fast_sse2(buf, out, line_len);
+    if (avail >= PROTO_LOG_FAST_WINDOW) {
+        return log_fast_window(buf, out, line_len);
     }
 #endif
     return parse_fast_exact(buf, avail, out, line_len);

@@ -102,6 +102,10 @@ proto_log_status_t proto_log_parse(const char *line, size_t len, proto_log_frame
  * bit for bit. Parsing in place, without a copy, is the point of it. */
 bool proto_log_parse_fast(const char *buf, size_t avail, proto_log_frame_t *out, size_t *line_len);
 
+/* The bytes from a line's start proto_log_parse_fast wants readable to take its wide path;
+ * with fewer it runs the exact parser in place (same answers, slower). */
+#define PROTO_LOG_FAST_WINDOW 256u
+
 /* Formats f as one line with '\n' into buf (NUL terminated). Returns the length without the
  * NUL, or 0 when buf is too small or f is invalid (length, id range, FD flags, iface). */
 size_t proto_log_format(const proto_log_frame_t *f, char *buf, size_t size);

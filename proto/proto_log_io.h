@@ -9,7 +9,7 @@
 
 #include "proto_log.h"
 
-#define PROTO_LOG_IO_BLOCK 65536u
+#define PROTO_LOG_IO_BLOCK 262144u
 
 /* What the reader does with a bad line. */
 typedef enum proto_log_policy {

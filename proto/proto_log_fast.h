@@ -75,19 +75,34 @@ static inline uint64_t eq_mask64(const __m128i b[4], char c, char d)
     return m;
 }
 
+/* 0xFF in the first n (0..16) of 16 lanes, 0 in the others: one load rather than a broadcast
+ * and a compare. */
+static const uint8_t log_first_lanes[32] = {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF,
+                                            0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
+static inline __m128i first_lanes(size_t n)
+{
+    return _mm_loadu_si128((const __m128i *)(const void *)(log_first_lanes + 16u - n));
+}
+
+/* A bit per byte of x that is in lo..lo+span, as unsigned bytes: x - lo, wrapping, is at most
+ * span exactly then, which an unsigned minimum tells (SSE2 has no unsigned compare). *off is
+ * x - lo. */
+static inline __m128i in_range(__m128i x, char lo, char span, __m128i *off)
+{
+    *off = _mm_sub_epi8(x, _mm_set1_epi8(lo));
+    return _mm_cmpeq_epi8(_mm_min_epu8(*off, _mm_set1_epi8(span)), *off);
+}
+
 /* A bit per hex digit among the sixteen characters at s, and in *nib their nibble values
- * (meaningless where the character is not hex). Bytes of 0x80 and above compare as negative,
- * so they fall outside both ranges. */
+ * (meaningless where the character is not hex). A digit's value is c - '0' and a letter's
+ * (c | 0x20) - 'a' + 10; the other one wraps far above 15, so their minimum is the value. */
 static inline unsigned hex16(const char *s, __m128i *nib)
 {
     __m128i x = load16(s);
-    __m128i digit = _mm_and_si128(_mm_cmpgt_epi8(x, _mm_set1_epi8('0' - 1)),
-                                  _mm_cmplt_epi8(x, _mm_set1_epi8('9' + 1)));
-    __m128i lower = _mm_or_si128(x, _mm_set1_epi8(0x20));
-    __m128i alpha = _mm_and_si128(_mm_cmpgt_epi8(lower, _mm_set1_epi8('a' - 1)),
-                                  _mm_cmplt_epi8(lower, _mm_set1_epi8('f' + 1)));
-    *nib =
-        _mm_add_epi8(_mm_and_si128(x, _mm_set1_epi8(0x0F)), _mm_and_si128(alpha, _mm_set1_epi8(9)));
+    __m128i d, a;
+    __m128i digit = in_range(x, '0', 9, &d);
+    __m128i alpha = in_range(_mm_or_si128(x, _mm_set1_epi8(0x20)), 'a', 5, &a);
+    *nib = _mm_min_epu8(d, _mm_add_epi8(a, _mm_set1_epi8(10)));
     return (unsigned)_mm_movemask_epi8(_mm_or_si128(digit, alpha));
 }
 
@@ -101,12 +116,11 @@ static inline size_t hex_prefix(unsigned mask)
  * them are written as zeros. false when one of them is not a hex digit. */
 static inline bool hex_bytes16(const char *s, uint8_t *data, size_t digits)
 {
-    const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     __m128i nib;
     if (hex_prefix(hex16(s, &nib)) < digits) {
         return false;
     }
-    nib = _mm_and_si128(nib, _mm_cmplt_epi8(lane, _mm_set1_epi8((char)digits)));
+    nib = _mm_and_si128(nib, first_lanes(digits));
     /* (first << 4) | second in each 16-bit lane, then the lanes narrowed to bytes */
     __m128i pairs = _mm_or_si128(_mm_slli_epi16(_mm_and_si128(nib, _mm_set1_epi16(0xFF)), 4),
                                  _mm_srli_epi16(nib, 8));
@@ -141,8 +155,18 @@ static inline uint64_t decimal_8_16(const char *s, size_t n)
  * the data, seconds outside 8..16 digits, a bad line) is left to the exact path. */
 static inline bool log_fast_window(const char *s, proto_log_frame_t *f, size_t *line_len)
 {
-    static const proto_log_frame_t zero; /* copied rather than memset: a few wide stores */
-    memcpy(f, &zero, sizeof *f);
+    /* zeroed with seven stores of a zero register: gcc makes a memset (or a loop of stores)
+     * of this size a call */
+    _Static_assert(sizeof *f == 112u, "the frame is seven 16-byte blocks");
+    __m128i zero = _mm_setzero_si128();
+    char *fb = (char *)f;
+    _mm_storeu_si128((__m128i *)(void *)fb, zero);
+    _mm_storeu_si128((__m128i *)(void *)(fb + 16), zero);
+    _mm_storeu_si128((__m128i *)(void *)(fb + 32), zero);
+    _mm_storeu_si128((__m128i *)(void *)(fb + 48), zero);
+    _mm_storeu_si128((__m128i *)(void *)(fb + 64), zero);
+    _mm_storeu_si128((__m128i *)(void *)(fb + 80), zero);
+    _mm_storeu_si128((__m128i *)(void *)(fb + 96), zero);
     __m128i b[4] = {load16(s), load16(s + 16), load16(s + 32), load16(s + 48)};
     /* the spaces and '#'s in one mask: the first two must be the spaces, the third the '#'
      * (an interface name with a '#' in it goes to the exact path) */
@@ -176,19 +200,17 @@ static inline bool log_fast_window(const char *s, proto_log_frame_t *f, size_t *
     }
 
     /* (seconds.fraction): 8..16 digits of seconds, 6 or 9 decimals */
-    const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     if (sp1 == 19u && s[11] == '.' && s[18] == ')') {
         /* candump's own form, 10 digits and 6 decimals: the sixteen digits side by side in one
          * vector, in pairs, then in fours (S1-4, S5-8, S9 S10 F1 F2, F3-6) */
-        __m128i sec_part = _mm_cmplt_epi8(lane, _mm_set1_epi8(10));
-        __m128i d = _mm_or_si128(_mm_and_si128(sec_part, load16(s + 1)),
-                                 _mm_andnot_si128(sec_part, load16(s + 2)));
-        __m128i is_digit16 = _mm_and_si128(_mm_cmpgt_epi8(d, _mm_set1_epi8('0' - 1)),
-                                           _mm_cmplt_epi8(d, _mm_set1_epi8('9' + 1)));
+        __m128i sec_part = first_lanes(10);
+        __m128i d;
+        __m128i is_digit16 = in_range(_mm_or_si128(_mm_and_si128(sec_part, load16(s + 1)),
+                                                   _mm_andnot_si128(sec_part, load16(s + 2))),
+                                      '0', 9, &d);
         if (_mm_movemask_epi8(is_digit16) != 0xFFFF) {
             return false;
         }
-        d = _mm_sub_epi8(d, _mm_set1_epi8('0'));
         __m128i pairs = _mm_add_epi16(
             _mm_mullo_epi16(_mm_and_si128(d, _mm_set1_epi16(0xFF)), _mm_set1_epi16(10)),
             _mm_srli_epi16(d, 8));
@@ -199,14 +221,9 @@ static inline bool log_fast_window(const char *s, proto_log_frame_t *f, size_t *
         f->ts_nsec = ((q[2] % 100u) * 10000u + q[3]) * 1000u;
         f->ts_digits = 6;
     } else {
-        __m128i ts0 = b[0], ts1 = b[1];
-        uint32_t digits =
-            (uint32_t)_mm_movemask_epi8(
-                _mm_and_si128(_mm_cmpgt_epi8(ts0, _mm_set1_epi8('0' - 1)),
-                              _mm_cmplt_epi8(ts0, _mm_set1_epi8('9' + 1)))) |
-            (uint32_t)_mm_movemask_epi8(_mm_and_si128(_mm_cmpgt_epi8(ts1, _mm_set1_epi8('0' - 1)),
-                                                      _mm_cmplt_epi8(ts1, _mm_set1_epi8('9' + 1))))
-                << 16;
+        __m128i unused;
+        uint32_t digits = (uint32_t)_mm_movemask_epi8(in_range(b[0], '0', 9, &unused)) |
+                          (uint32_t)_mm_movemask_epi8(in_range(b[1], '0', 9, &unused)) << 16;
         size_t sec_digits = (size_t)__builtin_ctz(~(digits >> 1));
         size_t dot = 1u + sec_digits;
         size_t frac_digits = sp1 - 2u - dot; /* wraps to a huge value when sp1 is too early */
@@ -229,12 +246,14 @@ static inline bool log_fast_window(const char *s, proto_log_frame_t *f, size_t *
 
     /* interface: 1..15 printable characters between the spaces */
     size_t name_len = sp2 - sp1 - 1u;
+    if (name_len == 0u || name_len >= PROTO_LOG_IFNAME) {
+        return false;
+    }
     __m128i name = load16(s + sp1 + 1u);
-    __m128i in_name = _mm_cmplt_epi8(lane, _mm_set1_epi8((char)name_len));
-    __m128i ctrl = _mm_or_si128(_mm_cmplt_epi8(name, _mm_set1_epi8(0x20)),
-                                _mm_cmpeq_epi8(name, _mm_set1_epi8(0x7F)));
-    if (name_len == 0u || name_len >= PROTO_LOG_IFNAME ||
-        _mm_movemask_epi8(_mm_and_si128(ctrl, in_name)) != 0) {
+    __m128i in_name = first_lanes(name_len);
+    __m128i unused;
+    __m128i printable = in_range(name, ' ', 0x7E - ' ', &unused);
+    if (_mm_movemask_epi8(_mm_andnot_si128(printable, in_name)) != 0) {
         return false;
     }
     _mm_storeu_si128((__m128i *)(void *)f->iface, _mm_and_si128(name, in_name));
@@ -244,6 +263,8 @@ static inline bool log_fast_window(const char *s, proto_log_frame_t *f, size_t *
     size_t id_digits = hash - id_start;
     __m128i nib;
     size_t id_hex = hex_prefix(hex16(s + id_start, &nib));
+    /* (nibbles past the id are masked to 0..15: nibbles_to_bytes wants nibbles) */
+    nib = _mm_and_si128(nib, _mm_set1_epi8(0x0F));
     uint32_t id = __builtin_bswap32(nibbles_to_bytes((uint64_t)_mm_cvtsi128_si64(nib)));
     size_t id_shift = 4u * (8u - (id_digits < 8u ? id_digits : 8u)); /* 32 for no digits */
     id = (uint32_t)((uint64_t)id >> id_shift);

@@ -59,7 +59,7 @@ static int refill(proto_log_reader_t *r)
 }
 
 /* Everything but a good line parsed in place: refills, bad, blank and overlong lines. */
-static int read_slow(proto_log_reader_t *r, proto_log_frame_t *out)
+__attribute__((noinline)) static int read_slow(proto_log_reader_t *r, proto_log_frame_t *out)
 {
     for (;;) {
         /* Read ahead before the fast path runs short of its window, so that the lines at the

@@ -215,10 +215,14 @@ static inline bool log_fast_window(const char *s, proto_log_frame_t *f, size_t *
             _mm_mullo_epi16(_mm_and_si128(d, _mm_set1_epi16(0xFF)), _mm_set1_epi16(10)),
             _mm_srli_epi16(d, 8));
         __m128i fours = _mm_madd_epi16(pairs, _mm_setr_epi16(100, 1, 100, 1, 100, 1, 100, 1));
-        uint32_t q[4];
-        _mm_storeu_si128((__m128i *)(void *)q, fours);
-        f->ts_sec = (uint64_t)q[0] * 1000000u + (uint64_t)q[1] * 100u + q[2] / 100u;
-        f->ts_nsec = ((q[2] % 100u) * 10000u + q[3]) * 1000u;
+        /* and in eights (each four fits 16 bits): S1-8 and S9 S10 F1-6, both below 10^8 */
+        __m128i eights = _mm_madd_epi16(_mm_packs_epi32(fours, fours),
+                                        _mm_setr_epi16(10000, 1, 10000, 1, 10000, 1, 10000, 1));
+        uint64_t both = (uint64_t)_mm_cvtsi128_si64(eights);
+        uint32_t high = (uint32_t)both, low = (uint32_t)(both >> 32);
+        uint32_t low_sec = low / 1000000u;
+        f->ts_sec = (uint64_t)high * 100u + low_sec;
+        f->ts_nsec = (low - low_sec * 1000000u) * 1000u;
         f->ts_digits = 6;
     } else {
         __m128i unused;

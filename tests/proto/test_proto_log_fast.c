@@ -2,7 +2,8 @@
  * on random lines of every form, valid and corrupted, a line the fast path accepts parses to
  * the same frame, bit for bit, and the same length; and a whole log read through the reader
  * (fast path, then the exact path for what it declines) gives the same frames, statuses,
- * lines, columns and messages as the exact parser applied line by line. */
+ * lines, columns and messages as the exact parser applied line by line (over several of the
+ * reader's blocks, and with the fast path inlined into the reader's loop as it runs there). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -285,6 +286,9 @@ static void test_reader_against_reference(void **state)
     if (rnd() % 2u != 0u) {
         size--; /* no newline at the end */
     }
+    /* several blocks, so that lines fall across the reader's refills and its read-ahead
+     * before the fast path's window runs short */
+    assert_true(size > 4u * PROTO_LOG_IO_BLOCK);
     FILE *fp = tmpfile();
     assert_non_null(fp);
     assert_int_equal(fwrite(log, 1, size, fp), size);

@@ -1,7 +1,9 @@
 /* Streaming candump reader and writer on stdio (host only). The reader parses lines in place
  * in one fixed block, so memory stays constant whatever the log or its lines look like. */
+#define _POSIX_C_SOURCE 200809L /* fileno, fstat */
 #include <inttypes.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "proto_log_fast.h"
 #include "proto_log_io.h"
@@ -13,6 +15,8 @@ void proto_log_reader_init(proto_log_reader_t *r, FILE *fp, const char *name,
     r->fp = fp;
     r->name = name != NULL ? name : "-";
     r->policy = policy;
+    struct stat st;
+    r->regular = fp != NULL && fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode);
 }
 
 /* Records a refused line; returns -1 when the caller must stop, 0 to go on. */
@@ -44,7 +48,11 @@ static int refill(proto_log_reader_t *r)
     }
     r->pos = 0;
     r->fill = avail;
-    size_t got = fread(r->block + r->fill, 1, PROTO_LOG_IO_BLOCK - r->fill, r->fp);
+    size_t want = PROTO_LOG_IO_BLOCK - r->fill;
+    if (!r->regular && want > PROTO_LOG_IO_PIPE_READ) {
+        want = PROTO_LOG_IO_PIPE_READ;
+    }
+    size_t got = fread(r->block + r->fill, 1, want, r->fp);
     if (got == 0u) {
         if (ferror(r->fp)) {
             r->io_error = 1;
@@ -62,9 +70,10 @@ static int refill(proto_log_reader_t *r)
 __attribute__((noinline)) static int read_slow(proto_log_reader_t *r, proto_log_frame_t *out)
 {
     for (;;) {
-        /* Read ahead before the fast path runs short of its window, so that the lines at the
-         * end of a block are parsed in place like the others rather than by the exact path. */
-        if (!r->eof && !r->overlong && r->fill - r->pos < PROTO_LOG_FAST_WINDOW) {
+        /* From a regular file, read ahead before the fast path runs short of its window, so
+         * that the lines at the end of a block are parsed in place like the others rather than
+         * by the exact path. */
+        if (r->regular && !r->eof && !r->overlong && r->fill - r->pos < PROTO_LOG_FAST_WINDOW) {
             if (refill(r) < 0) {
                 return -1;
             }

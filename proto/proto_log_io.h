@@ -9,7 +9,8 @@
 
 #include "proto_log.h"
 
-#define PROTO_LOG_IO_BLOCK 262144u
+#define PROTO_LOG_IO_BLOCK     262144u
+#define PROTO_LOG_IO_PIPE_READ 65536u
 
 /* What the reader does with a bad line. */
 typedef enum proto_log_policy {
@@ -39,6 +40,11 @@ typedef struct proto_log_reader {
     size_t pos, fill;
     int eof;
     int overlong; /* discarding the rest of a line longer than PROTO_LOG_LINE_MAX */
+    /* a regular file: read a whole block at a time, and ahead of the fast path. A pipe or a
+     * terminal is read PROTO_LOG_IO_PIPE_READ bytes at a time and only when no whole line is
+     * left: a read there waits until it has all it asks for, and the lines at hand must not
+     * wait with it (a live log, a monitor stopped by a signal). */
+    int regular;
     char block[PROTO_LOG_IO_BLOCK];
 } proto_log_reader_t;
 

@@ -10,6 +10,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   # legproto_host: the stdio streaming reader and writer of candump logs (host tools only).
   add_library(legproto_host STATIC proto_log_io.c)
   target_link_libraries(legproto_host PUBLIC legproto)
+  # fileno and fstat: the reader tells a regular file from a pipe
+  target_compile_definitions(legproto_host PRIVATE _POSIX_C_SOURCE=200809L)
 endif()
 
 if(NOT CMAKE_CROSSCOMPILING)

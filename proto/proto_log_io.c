@@ -1,6 +1,5 @@
 /* Streaming candump reader and writer on stdio (host only). The reader parses lines in place
  * in one fixed block, so memory stays constant whatever the log or its lines look like. */
-#define _POSIX_C_SOURCE 200809L /* fileno, fstat */
 #include <inttypes.h>
 #include <string.h>
 #include <sys/stat.h>

@@ -26,13 +26,11 @@ void gclock_init(gclock_t *g, const gclock_config_t *cfg)
     g->cfg = *cfg;
 }
 
-float gclock_rate(const gclock_t *g)
+/* The rate gclock_rate returns, from the fields it depends on. */
+static void set_rate(gclock_t *g)
 {
-    if (!g->locked) {
-        return 0.0f;
-    }
     float r = g->rate_master + g->rate_trim;
-    return r < 0.0f ? 0.0f : r;
+    g->rate = !g->locked ? 0.0f : (r < 0.0f ? 0.0f : r);
 }
 
 static float seconds(uint64_t from_us, uint64_t to_us)
@@ -89,6 +87,7 @@ static void relock(gclock_t *g, float phase, float rate, uint64_t rx_us)
     g->rate_trim = 0.0f;
     g->pending = 0.0f;
     g->last_residual = 0.0f;
+    set_rate(g);
 }
 
 gclock_result_t gclock_sample(gclock_t *g, float phase, float rate, uint16_t seq, uint8_t gait,
@@ -149,6 +148,7 @@ gclock_result_t gclock_sample(gclock_t *g, float phase, float rate, uint16_t seq
     bool clamped = false;
     g->rate_trim = lm_clamp(g->rate_trim + g->cfg.rate_gain * gain * residual, -GCLOCK_TRIM_MAX,
                             GCLOCK_TRIM_MAX, &clamped);
+    set_rate(g);
     g->last_residual = residual;
     return GCLOCK_TRACKED;
 }

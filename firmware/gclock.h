@@ -44,6 +44,8 @@ typedef struct gclock {
     float rate_trim;        /* learned correction added to it */
     float pending;          /* correction still to be slewed in, cycles */
     float last_residual;    /* residual of the last tracked sample, cycles */
+    float rate;             /* gclock_rate's value, set wherever locked, rate_master or rate_trim
+                               change: the tick reads it twice, a sample once more */
     uint8_t gait;
     uint8_t mode;
 } gclock_t;
@@ -66,8 +68,12 @@ gclock_result_t gclock_sample(gclock_t *g, float phase, float rate, uint16_t seq
 /* Estimated phase at t_us (>= the reference time) without changing the tracker. */
 float gclock_phase_at(const gclock_t *g, uint64_t t_us);
 
-/* Estimated rate in cycles per second (master rate plus trim; 0 when unlocked). */
-float gclock_rate(const gclock_t *g);
+/* Estimated rate in cycles per second (master rate plus trim, at least 0; 0 when unlocked).
+ * Inline: kept by the tracker as it changes (tests/target/test_fast_paths). */
+static inline float gclock_rate(const gclock_t *g)
+{
+    return g->rate;
+}
 
 /* Microseconds since the last accepted sample (UINT64_MAX when never locked). */
 uint64_t gclock_age_us(const gclock_t *g, uint64_t now_us);

@@ -268,6 +268,15 @@ static void on_events(node_core_t *c, const node_event_t *ev, size_t n_ev, const
  * landing point, which depends on the command, moves continuously. */
 static void ramp_cmd(node_core_t *c, traj_cmd_t *cmd, float dt)
 {
+    if (c->ramp.vx == cmd->vx && c->ramp.vy == cmd->vy && c->ramp.yaw_rate == cmd->yaw_rate) {
+        /* At the command (steady motion): the steps below would leave the ramp as it is. They
+         * turn a -0 into +0, but the ramp is never -0: it starts at +0, and a sum is -0 only
+         * when both terms are (tests/target/test_fast_paths). */
+        cmd->vx = c->ramp.vx;
+        cmd->vy = c->ramp.vy;
+        cmd->yaw_rate = c->ramp.yaw_rate;
+        return;
+    }
     float step = c->p.accel_max * dt;
     bool limited = false; /* a ramp is meant to act: nothing to flag */
     c->ramp.vx = node_step_toward(c->ramp.vx, cmd->vx, step, &limited);

@@ -199,6 +199,22 @@ static void traj_copy_out(const traj_leg_t *st, float foot_out[3])
     }
 }
 
+/* traj_copy_out for the end of an update: x - x is +0 for a finite x and NaN for NaN or Inf,
+ * so one test passes the usual three finite coordinates (the same values). */
+static LM_HOT void traj_copy_out_updated(const traj_leg_t *st, float foot_out[3])
+{
+    float x = st->foot[0];
+    float y = st->foot[1];
+    float z = st->foot[2];
+    if ((x - x) + (y - y) + (z - z) == 0.0f) {
+        foot_out[0] = x;
+        foot_out[1] = y;
+        foot_out[2] = z;
+    } else {
+        traj_copy_out(st, foot_out);
+    }
+}
+
 /* Foot position in a transfer at progress tau in [0, 1] lasting transfer_s seconds. */
 static void traj_transfer_point(traj_leg_t *st, const traj_leg_config_t *cfg, float tau,
                                 float transfer_s, float support_s)
@@ -336,7 +352,7 @@ static LM_HOT traj_status_t traj_run(traj_leg_t *st, const traj_leg_config_t *cf
         return TRAJ_ERR_TIMING;
     }
     traj_advance(st, cfg, tm, period_s, dt_s);
-    traj_copy_out(st, foot_out);
+    traj_copy_out_updated(st, foot_out);
     return status;
 }
 

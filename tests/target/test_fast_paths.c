@@ -264,6 +264,64 @@ static float pick(uint32_t *x)
     return (r >> 28) < 12u ? check_edges[(r >> 8) % N_EDGES] : float_of(lcg(x));
 }
 
+/* gclock_rate as it was computed from the tracker's fields on every call. */
+static float ref_rate(const gclock_t *g)
+{
+    if (!g->locked) {
+        return 0.0f;
+    }
+    float r = g->rate_master + g->rate_trim;
+    return r < 0.0f ? 0.0f : r;
+}
+
+/* The tracker keeps gclock_rate's value as its fields change: after every sample (taken,
+ * jumped, refused as duplicate, stale or invalid) and advance, over rate changes, rates at 0
+ * with a trim that would make them negative, a master restart and silences, bit for bit. */
+static void rate_kept_matches_computed(void **state)
+{
+    (void)state;
+    uint32_t x = 5u;
+    unsigned n = 0;
+    unsigned zero = 0;
+    for (unsigned run = 0; run < 30u; run++) {
+        gclock_config_t cfg;
+        gclock_config_default(&cfg);
+        cfg.rate_gain = run % 2u == 0u ? 0.1f : 1.0f;
+        gclock_t g;
+        gclock_init(&g, &cfg);
+        assert_int_equal(bits_of(gclock_rate(&g)), bits_of(ref_rate(&g)));
+        uint64_t now = 0;
+        uint16_t seq = (uint16_t)(lcg(&x) >> 16);
+        float rate = 0.0f;
+        float phase = 0.0f;
+        for (unsigned t = 0; t < 6000u / (unsigned)LEG_TEST_SCALE + 300u; t++) {
+            now += 1000u + (lcg(&x) >> 31) * 400000u * ((lcg(&x) >> 26) == 0u);
+            if (t % 7u == 0u) {
+                uint32_t r = lcg(&x);
+                if (r % 13u == 0u) {
+                    rate = (r >> 8) % 3u == 0u ? 0.0f : (float)((r >> 8) % 2000u) * 1e-2f;
+                }
+                phase = phase + rate * 0.007f + ((r >> 4) % 9u == 0u ? 0.01f : 0.0f);
+                phase -= floorf(phase);
+                float ph = (r >> 12) % 29u == 0u ? pick(&x) : phase;
+                float rt = (r >> 12) % 31u == 0u ? pick(&x) : rate;
+                uint16_t sq = (r >> 20) % 17u == 0u ? (uint16_t)(seq - 3u) : seq++;
+                (void)gclock_sample(&g, ph, rt, sq, 1u, 1u, now - (r % 2000u));
+                assert_int_equal(bits_of(gclock_rate(&g)), bits_of(ref_rate(&g)));
+                n++;
+            }
+            gclock_advance(&g, now);
+            assert_int_equal(bits_of(gclock_rate(&g)), bits_of(ref_rate(&g)));
+            zero += g.locked && gclock_rate(&g) == 0.0f;
+            n++;
+        }
+    }
+    assert_true(zero > 0u);
+    print_message("gclock_rate: %u samples and advances (%u at a rate of 0), the value computed "
+                  "from the fields\n",
+                  n, zero);
+}
+
 /* traj_cmd_check, traj_leg_init's configuration check and traj_update's timing check accept
  * exactly what the forms with a finiteness test per field accepted. */
 static void traj_checks_match_finite_forms(void **state)
@@ -737,6 +795,7 @@ static void step_toward_matches(void **state)
     uint32_t x = 3u;
     unsigned n = 0;
     unsigned cut = 0;
+    unsigned same = 0;
     for (unsigned i = 0; i < N_EDGES * N_EDGES * 4u + 300000u / (unsigned)LEG_TEST_SCALE; i++) {
         float a;
         float b;
@@ -761,11 +820,23 @@ static void step_toward_matches(void **state)
             fail_msg("node_step_toward(%a, %a, %a) differs", (double)a, (double)b, (double)st);
         }
         assert_int_equal(lg, lw);
+        /* The command ramp skips its steps once it is at the command: a step (>= 0, the
+         * ramp's accel_max x dt) to x itself leaves any x but -0 as it is, and no step gives
+         * -0 but from -0, so a ramp that starts at +0 is never -0. */
+        if (a == b && bits_of(a) != bits_of(-0.0f) && !(st < 0.0f)) {
+            assert_int_equal(bits_of(got), bits_of(a));
+            same++;
+        }
+        if (bits_of(got) == bits_of(-0.0f)) {
+            assert_int_equal(bits_of(a), bits_of(-0.0f));
+        }
         cut += lw;
         n++;
     }
-    assert_true(cut > n / 8u && cut < n);
-    print_message("node_step_toward: %u steps as the three-comparison form (%u cut)\n", n, cut);
+    assert_true(cut > n / 8u && cut < n && same > 100u);
+    print_message("node_step_toward: %u steps as the three-comparison form (%u cut, %u to the "
+                  "value itself)\n",
+                  n, cut, same);
 }
 
 /* gclock_sample refuses exactly the samples the form with a finiteness test per value
@@ -933,6 +1004,51 @@ static void traj_step_matches_update(void **state)
                   checked, n, refused);
 }
 
+/* The foot an update writes is the state's foot with each non-finite coordinate as 0 (one
+ * test for three finite ones at the end of an update): on states whose foot, lift, landing
+ * point and height are edge values or any bits (NaN and Inf among them), in both stages,
+ * with and without a lift-off or touch-down in the update, bit for bit. */
+static void traj_output_is_finite_form(void **state)
+{
+    (void)state;
+    uint32_t x = 133u;
+    const traj_cmd_t good = {0.1f, -0.05f, 0.2f, 0.28f, 0.05f};
+    const traj_leg_config_t cfg = {{0.1f, 0.2f}, 0.1f};
+    unsigned n = 0;
+    unsigned odd = 0;
+    for (unsigned k = 0; k < 200000u / (unsigned)LEG_TEST_SCALE + 2000u; k++) {
+        traj_leg_t st;
+        assert_int_equal(traj_leg_init(&st, &cfg, &good), TRAJ_OK);
+        float *fields[] = {&st.foot[0], &st.foot[1], &st.foot[2], &st.lift[0], &st.lift[1],
+                           &st.lift[2], &st.land[0], &st.land[1], &st.height};
+        for (unsigned f = 0; f < sizeof fields / sizeof fields[0]; f++) {
+            if ((lcg(&x) >> 30) == 0u) {
+                *fields[f] = pick(&x);
+            }
+        }
+        st.stage = (lcg(&x) >> 31) != 0u ? GAIT_STAGE_SUPPORT : GAIT_STAGE_TRANSFER;
+        st.hold = (lcg(&x) >> 30) == 0u;
+        gait_leg_t leg = {(float)(lcg(&x) >> 8) * 0x1p-24f, 0.5f + (float)(lcg(&x) % 50u) * 0.01f};
+        gait_timing_t tm;
+        gait_leg_timing(leg, (float)(lcg(&x) >> 8) * 0x1p-24f, &tm);
+        float out[3];
+        memset(out, 0xA5, sizeof out);
+        assert_int_equal(traj_step(&st, &cfg, &tm, &good, 0.8f, 0.001f, out), TRAJ_OK);
+        bool finite = true;
+        for (unsigned j = 0; j < 3u; j++) {
+            float want = isfinite(st.foot[j]) ? st.foot[j] : 0.0f;
+            finite = finite && isfinite(st.foot[j]);
+            assert_int_equal(bits_of(out[j]), bits_of(want));
+        }
+        odd += finite ? 0u : 1u;
+        n++;
+    }
+    assert_true(odd > n / 20u && odd < n / 2u);
+    print_message("traj output: %u updates (%u with a non-finite foot), each coordinate the "
+                  "state's or 0\n",
+                  n, odd);
+}
+
 static void ik_sealed_matches_solve(void **state)
 {
     (void)state;
@@ -1034,6 +1150,7 @@ int main(void)
         cmocka_unit_test(available_matches_lookup),
         cmocka_unit_test(start_leg_matches_steps_and_plan),
         cmocka_unit_test(phase_ref_after_advance_is_phase_at),
+        cmocka_unit_test(rate_kept_matches_computed),
         cmocka_unit_test(traj_checks_match_finite_forms),
         cmocka_unit_test(leg_timing_matches_twice_wrapped),
         cmocka_unit_test(wrap_matches_floorf_form),
@@ -1043,6 +1160,7 @@ int main(void)
         cmocka_unit_test(clock_sample_range_matches),
         cmocka_unit_test(traj_command_cache_matches),
         cmocka_unit_test(traj_step_matches_update),
+        cmocka_unit_test(traj_output_is_finite_form),
         cmocka_unit_test(ik_sealed_matches_solve),
         cmocka_unit_test(build_over_matches_build),
     };

@@ -33,29 +33,9 @@ static void set_rate(gclock_t *g)
     g->rate = !g->locked ? 0.0f : (r < 0.0f ? 0.0f : r);
 }
 
-static float seconds(uint64_t from_us, uint64_t to_us)
-{
-    if (to_us <= from_us) {
-        return 0.0f;
-    }
-    uint64_t d = to_us - from_us;
-    /* Through uint32 when it fits (always between samples): the same float, but a single
-     * instruction instead of the 64-bit conversion routine a Cortex-M4 has to call. */
-    return (d <= UINT32_MAX ? (float)(uint32_t)d : (float)d) * 1e-6f;
-}
-
 void gclock_advance(gclock_t *g, uint64_t now_us)
 {
-    if (!g->locked || now_us <= g->t_ref_us) {
-        return;
-    }
-    float dt = seconds(g->t_ref_us, now_us);
-    float step_max = g->cfg.slew_max * dt;
-    bool clamped = false;
-    float corr = lm_clamp(g->pending, -step_max, step_max, &clamped);
-    g->pending -= corr;
-    g->phase_ref = lm_wrap01(g->phase_ref + gclock_rate(g) * dt + corr);
-    g->t_ref_us = now_us;
+    gclock_advance_inline(g, now_us);
 }
 
 float gclock_phase_at(const gclock_t *g, uint64_t t_us)
@@ -63,19 +43,11 @@ float gclock_phase_at(const gclock_t *g, uint64_t t_us)
     if (!g->locked) {
         return 0.0f;
     }
-    float dt = seconds(g->t_ref_us, t_us);
+    float dt = gclock_seconds(g->t_ref_us, t_us);
     float step_max = g->cfg.slew_max * dt;
     bool clamped = false;
     float corr = lm_clamp(g->pending, -step_max, step_max, &clamped);
     return lm_wrap01(g->phase_ref + gclock_rate(g) * dt + corr);
-}
-
-uint64_t gclock_age_us(const gclock_t *g, uint64_t now_us)
-{
-    if (!g->locked) {
-        return UINT64_MAX;
-    }
-    return now_us > g->last_rx_us ? now_us - g->last_rx_us : 0u;
 }
 
 static void relock(gclock_t *g, float phase, float rate, uint64_t rx_us)
@@ -127,7 +99,7 @@ gclock_result_t gclock_sample(gclock_t *g, float phase, float rate, uint16_t seq
         relock(g, phase, rate, rx_us);
         return first ? GCLOCK_FIRST : GCLOCK_JUMP;
     }
-    gclock_advance(g, rx_us);
+    gclock_advance_inline(g, rx_us);
     float predicted = lm_wrap01(g->phase_ref + g->pending);
     float residual = lm_wrap_half(phase + rate * g->cfg.latency_s - predicted);
     float mag = residual < 0.0f ? -residual : residual;

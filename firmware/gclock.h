@@ -10,6 +10,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "legmath.h"
+
 /* Tuning of the tracker (node parameters; defaults from gclock_config_default). */
 typedef struct gclock_config {
     float gain_ahead;   /* share of a positive residual taken per sample (0..1] */
@@ -75,7 +77,42 @@ static inline float gclock_rate(const gclock_t *g)
     return g->rate;
 }
 
-/* Microseconds since the last accepted sample (UINT64_MAX when never locked). */
-uint64_t gclock_age_us(const gclock_t *g, uint64_t now_us);
+/* Microseconds since the last accepted sample (UINT64_MAX when never locked). Inline: the
+ * tick asks it once. */
+static inline uint64_t gclock_age_us(const gclock_t *g, uint64_t now_us)
+{
+    if (!g->locked) {
+        return UINT64_MAX;
+    }
+    return now_us > g->last_rx_us ? now_us - g->last_rx_us : 0u;
+}
+
+/* Seconds from from_us to to_us (0 when to_us is not later). Through uint32 when it fits
+ * (always between samples): the same float, but a single instruction instead of the 64-bit
+ * conversion routine a Cortex-M4 has to call. */
+static inline float gclock_seconds(uint64_t from_us, uint64_t to_us)
+{
+    if (to_us <= from_us) {
+        return 0.0f;
+    }
+    uint64_t d = to_us - from_us;
+    return (d <= UINT32_MAX ? (float)(uint32_t)d : (float)d) * 1e-6f;
+}
+
+/* gclock_advance, inline: the tick runs it once (node_decide), as does every sample; out of
+ * line it cost a call and the reloads of the tracker's address (bench_node). */
+static LM_HOT void gclock_advance_inline(gclock_t *g, uint64_t now_us)
+{
+    if (!g->locked || now_us <= g->t_ref_us) {
+        return;
+    }
+    float dt = gclock_seconds(g->t_ref_us, now_us);
+    float step_max = g->cfg.slew_max * dt;
+    bool clamped = false;
+    float corr = lm_clamp(g->pending, -step_max, step_max, &clamped);
+    g->pending -= corr;
+    g->phase_ref = lm_wrap01(g->phase_ref + gclock_rate(g) * dt + corr);
+    g->t_ref_us = now_us;
+}
 
 #endif

@@ -386,7 +386,7 @@ void node_decide(node_core_t *c, const node_event_t *ev, size_t n_ev, const node
         }
     }
     on_events(c, ev, n_ev, in, out);
-    gclock_advance(&c->clk, c->now_us);
+    gclock_advance_inline(&c->clk, c->now_us);
     /* The tracker does not change for the rest of the tick. Right after gclock_advance(now)
      * its reference time is now (or later, when a sample came stamped after it), so its phase
      * at now is phase_ref itself: what gclock_phase_at(now) would compute again, bit for bit

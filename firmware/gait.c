@@ -360,8 +360,11 @@ static gait_stage_t gait_stage_in_step(float s, float duty, float *progress)
 
 gait_stage_t gait_stage_of(float step_phase, float duty, float *progress)
 {
-    /* lm_wrap01 gives 0 for a non-finite phase, as gait_phase_or_zero would */
-    return gait_stage_in_step(lm_wrap01(step_phase), duty, progress);
+    /* lm_wrap01 gives 0 for a non-finite phase, as gait_phase_or_zero would. A phase already
+     * in [0, 1), as a transition's mostly is, it would return unchanged (-0 as +0, which
+     * gives the same stage and progress): tests/target/test_fast_paths. */
+    float s = step_phase >= 0.0f && step_phase < 1.0f ? step_phase : lm_wrap01(step_phase);
+    return gait_stage_in_step(s, duty, progress);
 }
 
 gait_stage_t gait_stage(const gait_t *g, uint8_t leg, float phase, float *progress)

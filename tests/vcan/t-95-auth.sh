@@ -96,13 +96,16 @@ for i in $(seq 1 $N); do
   line=$(grep 'auth on' "node$i.err") || fail "node $i has no auth summary: $(tail -n 3 node$i.err)"
   echo "$line"
   count() { echo "$line" | sed -n "s/.* $1 \([0-9]*\).*/\1/p"; }
-  [ "$(count bad_mac)" -ge 5 ] || fail "node $i: not every random MAC refused as bad_mac"
   [ "$(count truncated)" -ge 8 ] || fail "node $i: not every short AUTH refused as truncated"
-  # the five old STARTs and five newest clock pairs: replay within the window, else out of
-  # it, or not_synced when it came while the leg was out of sync with the slot (a starved
-  # guest's stale clock makes a leg forget the slot for a moment)
-  [ $(($(count replay) + $(count out_of_window) + $(count not_synced))) -ge 10 ] ||
-    fail "node $i: the replays were not all refused as replay or out_of_window"
+  # The five random MACs, five old STARTs and five newest clock pairs: bad_mac, replay within
+  # the window, out_of_window beyond it, or not_synced when it came while the leg was out of
+  # sync with the slot. Four refusals in a row make a leg ask the slot again (proto/auth.md,
+  # "Sync"): in a starved guest, whose late ticks take the attack's pairs together with no
+  # genuine frame between them, a random MAC then finds the slot out of sync. A stale clock
+  # makes a leg forget the slot for a moment too. At least one MAC is always computed.
+  [ "$(count bad_mac)" -ge 1 ] || fail "node $i: no random MAC refused as bad_mac"
+  [ $(($(count bad_mac) + $(count replay) + $(count out_of_window) + $(count not_synced))) \
+    -ge 15 ] || fail "node $i: the forged and replayed AUTH frames were not all refused"
   [ "$(count key_id)" -gt 50 ] || fail "node $i did not refuse the other key's frames as key_id"
 done
 echo "ok   every forgery refused and counted; the legs walked on"

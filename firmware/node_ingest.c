@@ -65,6 +65,17 @@ static verdict_t event(node_sense_t *in, proto_status_t ps)
 static verdict_t classify(const node_t *n, const proto_frame_t *f, uint64_t t_us,
                           bool authenticated, node_event_t *ev, node_sense_t *in)
 {
+    /* The gait clock first, the frame of most ticks that receive one: what the switch below
+     * does for it, without the addressing it does not need. */
+    if (f->id == PROTO_ID(PROTO_FC_GAIT_CLOCK, PROTO_NODE_BROADCAST) &&
+        (f->flags & (PROTO_FRAME_EXT | PROTO_FRAME_RTR | PROTO_FRAME_ERR)) == 0u) {
+        ev->t_us = t_us;
+        ev->kind = NODE_EV_CLOCK;
+        if (event(in, proto_unpack_gait_clock(f, &ev->u.clock)) == V_DROP) {
+            return V_DROP;
+        }
+        return authentic(n, authenticated);
+    }
     if ((f->flags & (PROTO_FRAME_EXT | PROTO_FRAME_RTR | PROTO_FRAME_ERR)) != 0u ||
         f->id > 0x7FFu) {
         dropped(in, NODE_DROP_FOREIGN);

@@ -554,7 +554,7 @@ static void malformed_frames(void **state)
     uint64_t t0 = h->now_us;
     uint32_t resp0 = h->resp_count;
 
-    static bad_frame_t bad[24];
+    static bad_frame_t bad[28];
     unsigned nb = 0;
     proto_frame_t f;
     proto_gait_clock_t gc = {0.5f, 2.0f, 100, PROTO_GAIT_TROT, PROTO_CLOCK_RUN};
@@ -596,6 +596,16 @@ static void malformed_frames(void **state)
     assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_OK);
     f.id |= 5u;
     ADD("GAIT_CLOCK from node 5", f, NODE_DROP_UNKNOWN_ID);
+    /* the gait clock's own path through ingest (it comes first) still drops these */
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_OK);
+    f.flags = PROTO_FRAME_RTR;
+    ADD("GAIT_CLOCK as RTR", f, NODE_DROP_FOREIGN);
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_OK);
+    f.flags = PROTO_FRAME_EXT;
+    ADD("GAIT_CLOCK id as 29-bit", f, NODE_DROP_FOREIGN);
+    assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_OK);
+    f.flags = PROTO_FRAME_ERR;
+    ADD("GAIT_CLOCK id as an error frame", f, NODE_DROP_FOREIGN);
     assert_int_equal(proto_pack_motion(&mo, &f), PROTO_OK);
     f.len = 4;
     ADD("MOTION length 4", f, NODE_DROP_LENGTH);

@@ -140,6 +140,34 @@ static void estop_from_another_leg(void **state)
     assert_false(h->port[0]->stats.joints_enabled);
 }
 
+/* A GAIT_CLOCK id as a remote request or an error frame is not the gait clock: each is
+ * dropped as foreign traffic (ingest takes the gait clock first, before the shape checks of
+ * every other frame), and the walk goes on. (A 29-bit id never reaches the node here: the
+ * port's acceptance filters take standard ids only; test_node_matrix sends one unfiltered.) */
+static void clock_id_of_other_shapes_is_foreign(void **state)
+{
+    (void)state;
+    harness_t *h = one_leg();
+    assert_true(h_start(h, PROTO_GAIT_TROT, 2.0, 3500000));
+    const uint8_t shapes[] = {PROTO_FRAME_RTR, PROTO_FRAME_ERR, PROTO_FRAME_RTR | PROTO_FRAME_ERR};
+    for (unsigned k = 0; k < sizeof shapes; k++) {
+        uint32_t before = h_drops(h, NODE_DROP_FOREIGN);
+        uint32_t clocks = st().clock_frames;
+        /* a fresh sequence number far ahead: taken, it would count as a clock frame */
+        proto_gait_clock_t gc = {0.25f, 2.0f, (uint16_t)(st().clock_frames + 7000u + k),
+                                 PROTO_GAIT_TROT, PROTO_CLOCK_RUN};
+        proto_frame_t f;
+        assert_int_equal(proto_pack_gait_clock(&gc, &f), PROTO_OK);
+        f.flags = shapes[k];
+        assert_int_equal(sim_master_raw(&h->master, &f), HAL_OK);
+        h_run(h, 1500);
+        assert_int_equal(h_drops(h, NODE_DROP_FOREIGN) - before, 1u);
+        assert_true(st().clock_frames - clocks <= 1u); /* the master's own, at most one */
+    }
+    h_run(h, 100000);
+    assert_int_equal(st().state, NODE_WALKING);
+}
+
 static void stop_goes_to_preop_at_neutral(void **state)
 {
     (void)state;
@@ -1068,6 +1096,7 @@ int main(void)
         cmocka_unit_test(boot_and_start),
         cmocka_unit_test(estop_from_walking_and_reset),
         cmocka_unit_test(estop_from_another_leg),
+        cmocka_unit_test(clock_id_of_other_shapes_is_foreign),
         cmocka_unit_test(stop_goes_to_preop_at_neutral),
         cmocka_unit_test(joint_fault_latches_until_cleared),
         cmocka_unit_test(param_service_over_can),

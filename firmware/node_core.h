@@ -182,6 +182,7 @@ typedef struct node_core {
     traj_cmd_t ramp; /* MOTION after the acceleration limit: what the trajectory gets */
     uint64_t next_hb_us, next_ls_us, next_foot_us;
     uint64_t next_tm_us;      /* the earliest of them: no telemetry work before it */
+    uint8_t next_tm_k;        /* the stream whose deadline that is (5: none is on) */
     uint64_t next_recover_us; /* earliest next bus-off recovery request */
     gclock_t clk;
     param_values_t p;

@@ -36,20 +36,30 @@ static void streams(node_core_t *c, uint64_t *next[STREAMS], uint32_t period[STR
     period[4] = joint_period(c);
 }
 
-static uint64_t sooner(uint64_t t, uint32_t period_ms, uint64_t next_us)
+/* One stream into the running earliest deadline (*t) and its stream (*k): a stream that is
+ * on and due sooner, strictly, so that on a tie the first in STREAMS order stays. */
+static void sooner(uint64_t *t, unsigned *k, unsigned stream, uint32_t period_ms, uint64_t next_us)
 {
-    return period_ms != 0u && next_us < t ? next_us : t;
+    if (period_ms != 0u && next_us < *t) {
+        *t = next_us;
+        *k = stream;
+    }
 }
 
-/* The earliest deadline of a stream that is on (UINT64_MAX: all off); field by field, not
- * through streams(): it runs in every tick that sends telemetry. */
+/* The earliest deadline of a stream that is on (UINT64_MAX: all off) and that stream, the one
+ * node_telemetry's pick would choose among the streams due then; field by field, not through
+ * streams(): it runs in every tick that sends telemetry. */
 static void earliest(node_core_t *c)
 {
-    uint64_t t = sooner(UINT64_MAX, c->p.leg_state_ms, c->next_ls_us);
-    t = sooner(t, c->p.foot_ms, c->next_foot_us);
-    t = sooner(t, c->p.heartbeat_ms, c->next_hb_us);
-    t = sooner(t, c->p.diag_ms, c->next_diag_us);
-    c->next_tm_us = sooner(t, joint_period(c), c->next_joint_us);
+    uint64_t t = UINT64_MAX;
+    unsigned k = STREAMS;
+    sooner(&t, &k, 0u, c->p.leg_state_ms, c->next_ls_us);
+    sooner(&t, &k, 1u, c->p.foot_ms, c->next_foot_us);
+    sooner(&t, &k, 2u, c->p.heartbeat_ms, c->next_hb_us);
+    sooner(&t, &k, 3u, c->p.diag_ms, c->next_diag_us);
+    sooner(&t, &k, 4u, joint_period(c), c->next_joint_us);
+    c->next_tm_us = t;
+    c->next_tm_k = (uint8_t)k;
 }
 
 void node_telemetry_start(node_core_t *c)
@@ -238,17 +248,50 @@ void node_telemetry(node_core_t *c, const node_sense_t *in, bool outputs_on, nod
         }
         return;
     }
-    uint64_t *next[STREAMS];
-    uint32_t period[STREAMS];
-    streams(c, next, period);
-    unsigned pick = STREAMS;
-    for (unsigned k = 0; k < STREAMS; k++) {
-        if (period[k] != 0u && c->now_us >= *next[k] &&
-            (pick == STREAMS || *next[k] < *next[pick])) {
-            pick = k;
+    /* The earliest deadline of all is due (now >= next_tm_us): its stream is the one with the
+     * earliest deadline among the due ones, first in order on a tie, which earliest() keeps.
+     * Only a deadline at UINT64_MAX itself is left to the search (tests/target/
+     * test_fast_paths). */
+    unsigned pick = c->next_tm_k;
+    uint64_t *next_us;
+    uint32_t period_ms;
+    switch (pick) {
+    case 0u:
+        next_us = &c->next_ls_us;
+        period_ms = c->p.leg_state_ms;
+        break;
+    case 1u:
+        next_us = &c->next_foot_us;
+        period_ms = c->p.foot_ms;
+        break;
+    case 2u:
+        next_us = &c->next_hb_us;
+        period_ms = c->p.heartbeat_ms;
+        break;
+    case 3u:
+        next_us = &c->next_diag_us;
+        period_ms = c->p.diag_ms;
+        break;
+    case 4u:
+        next_us = &c->next_joint_us;
+        period_ms = joint_period(c);
+        break;
+    default: {
+        uint64_t *next[STREAMS];
+        uint32_t period[STREAMS];
+        streams(c, next, period);
+        for (unsigned k = 0; k < STREAMS; k++) {
+            if (period[k] != 0u && c->now_us >= *next[k] &&
+                (pick == STREAMS || *next[k] < *next[pick])) {
+                pick = k;
+            }
         }
+        next_us = pick != STREAMS ? next[pick] : NULL;
+        period_ms = pick != STREAMS ? period[pick] : 0u;
+        break;
     }
-    bool go = pick != STREAMS && due(c->now_us, next[pick], period[pick]);
+    }
+    bool go = next_us != NULL && due(c->now_us, next_us, period_ms);
     earliest(c);
     if (!go) {
         return;

@@ -45,6 +45,7 @@
 #include "leg_ik.h"
 #include "legmath.h"
 #include "node_leg.h"
+#include "node_svc.h"
 #include "traj.h"
 
 static uint32_t bits_of(float x)
@@ -1049,6 +1050,121 @@ static void traj_output_is_finite_form(void **state)
                   n, odd);
 }
 
+/* The telemetry's stream for a tick as node_telemetry chose it before it kept the earliest
+ * deadline's stream: among the streams that are on and due, the earliest deadline, the first
+ * in order (LEG_STATE, FOOT, HEARTBEAT, DIAG, JOINT) on a tie; STREAMS_REF when none is due. */
+#define STREAMS_REF 5u
+static unsigned ref_pick(uint64_t now, const uint64_t next[STREAMS_REF],
+                         const uint32_t period[STREAMS_REF])
+{
+    unsigned pick = STREAMS_REF;
+    for (unsigned k = 0; k < STREAMS_REF; k++) {
+        if (period[k] != 0u && now >= next[k] && (pick == STREAMS_REF || next[k] < next[pick])) {
+            pick = k;
+        }
+    }
+    return pick;
+}
+
+static void core_streams(const node_core_t *c, uint64_t next[STREAMS_REF],
+                         uint32_t period[STREAMS_REF])
+{
+    next[0] = c->next_ls_us;
+    next[1] = c->next_foot_us;
+    next[2] = c->next_hb_us;
+    next[3] = c->next_diag_us;
+    next[4] = c->next_joint_us;
+    period[0] = c->p.leg_state_ms;
+    period[1] = c->p.foot_ms;
+    period[2] = c->p.heartbeat_ms;
+    period[3] = c->p.diag_ms;
+    period[4] = c->fb_none ? 0u : c->p.joint_ms;
+}
+
+/* node_telemetry sends the stream earliest() kept with the earliest deadline where it searched
+ * the due streams: over runs of ticks with random periods (0: off; equal ones, so deadlines
+ * tie), deadlines behind, on and ahead of the time, ties forced, a port without feedback,
+ * rescheduled by parameter writes mid-run, deadlines at UINT64_MAX, the frame sent each tick
+ * (its kind) and every deadline after it are those of the search. */
+static void telemetry_pick_matches_search(void **state)
+{
+    (void)state;
+    static const uint32_t periods[] = {0u, 1u, 3u, 20u, 50u, 100u, 1000u};
+    static const uint8_t fc_of[STREAMS_REF] = {PROTO_FC_LEG_STATE, PROTO_FC_FOOT,
+                                               PROTO_FC_HEARTBEAT, PROTO_FC_DIAG, PROTO_FC_JOINT};
+    static node_core_t c;
+    uint32_t x = 17u;
+    unsigned sent = 0;
+    unsigned ticks = 0;
+    for (unsigned run = 0; run < 3000u / (unsigned)LEG_TEST_SCALE + 60u; run++) {
+        memset(&c, 0, sizeof c);
+        c.tick_us = 1000u;
+        c.cfg.node_id = (uint8_t)(1u + lcg(&x) % 127u);
+        c.now_us = 1000000u + (uint64_t)(lcg(&x) % 100000u);
+        uint32_t *per[STREAMS_REF] = {&c.p.leg_state_ms, &c.p.foot_ms, &c.p.heartbeat_ms,
+                                      &c.p.diag_ms, &c.p.joint_ms};
+        uint64_t *nx[STREAMS_REF] = {&c.next_ls_us, &c.next_foot_us, &c.next_hb_us,
+                                     &c.next_diag_us, &c.next_joint_us};
+        for (unsigned k = 0; k < STREAMS_REF; k++) {
+            *per[k] = periods[lcg(&x) % (sizeof periods / sizeof periods[0])];
+            uint64_t p = (uint64_t)*per[k] * 1000u;
+            *nx[k] = c.now_us - (uint64_t)(lcg(&x) % (3u * (uint32_t)p + 3000u)) + p / 2u;
+            if (k > 0u && (lcg(&x) >> 30) == 0u) {
+                *nx[k] = *nx[lcg(&x) % k]; /* a tie */
+            }
+        }
+        c.fb_none = (lcg(&x) >> 30) == 0u;
+        node_telemetry_reschedule(&c); /* keeps these deadlines (none is a period ahead) */
+        if ((lcg(&x) >> 28) == 0u) { /* every stream off or at the end of time */
+            for (unsigned k = 0; k < STREAMS_REF; k++) {
+                *nx[k] = (lcg(&x) >> 31) != 0u ? UINT64_MAX : *nx[k];
+            }
+            c.now_us = (lcg(&x) >> 31) != 0u ? UINT64_MAX : c.now_us;
+            node_telemetry_reschedule(&c);
+        }
+        node_sense_t in;
+        memset(&in, 0, sizeof in);
+        for (unsigned t = 0; t < 300u; t++) {
+            uint64_t next[STREAMS_REF];
+            uint32_t period[STREAMS_REF];
+            core_streams(&c, next, period);
+            unsigned want = ref_pick(c.now_us, next, period);
+            if (want != STREAMS_REF) { /* what due() does to the stream sent */
+                uint64_t p = (uint64_t)period[want] * 1000u;
+                next[want] += p;
+                next[want] = next[want] <= c.now_us ? c.now_us + p : next[want];
+            }
+            node_actions_t out;
+            memset(&out, 0, sizeof out);
+            c.tick_tx = 0u;
+            if (c.now_us >= c.next_tm_us) { /* as node_decide calls it */
+                node_telemetry(&c, &in, true, &out);
+            }
+            uint64_t got[STREAMS_REF];
+            core_streams(&c, got, period);
+            assert_memory_equal(got, next, sizeof got);
+            assert_int_equal(out.n_frames, want != STREAMS_REF ? 1u : 0u);
+            if (want != STREAMS_REF) {
+                assert_int_equal(PROTO_ID_FC(out.frame[0].id), fc_of[want]);
+                sent++;
+            }
+            ticks++;
+            if (c.now_us == UINT64_MAX) {
+                break;
+            }
+            c.now_us += (lcg(&x) >> 29) == 0u ? 7000u : 1000u;
+            if ((lcg(&x) >> 26) == 0u) { /* a parameter write: another period, rescheduled */
+                *per[lcg(&x) % STREAMS_REF] = periods[lcg(&x) % (sizeof periods / sizeof periods[0])];
+                node_telemetry_reschedule(&c);
+            }
+        }
+    }
+    assert_true(sent > ticks / 4u && sent < ticks);
+    print_message("telemetry: %u ticks, %u frames, each the stream and deadlines of the "
+                  "search over the due streams\n",
+                  ticks, sent);
+}
+
 static void ik_sealed_matches_solve(void **state)
 {
     (void)state;
@@ -1161,6 +1277,7 @@ int main(void)
         cmocka_unit_test(traj_command_cache_matches),
         cmocka_unit_test(traj_step_matches_update),
         cmocka_unit_test(traj_output_is_finite_form),
+        cmocka_unit_test(telemetry_pick_matches_search),
         cmocka_unit_test(ik_sealed_matches_solve),
         cmocka_unit_test(build_over_matches_build),
     };

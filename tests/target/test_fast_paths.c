@@ -1103,8 +1103,8 @@ static void telemetry_pick_matches_search(void **state)
         c.now_us = 1000000u + (uint64_t)(lcg(&x) % 100000u);
         uint32_t *per[STREAMS_REF] = {&c.p.leg_state_ms, &c.p.foot_ms, &c.p.heartbeat_ms,
                                       &c.p.diag_ms, &c.p.joint_ms};
-        uint64_t *nx[STREAMS_REF] = {&c.next_ls_us, &c.next_foot_us, &c.next_hb_us,
-                                     &c.next_diag_us, &c.next_joint_us};
+        uint64_t *nx[STREAMS_REF] = {&c.next_ls_us, &c.next_foot_us, &c.next_hb_us, &c.next_diag_us,
+                                     &c.next_joint_us};
         for (unsigned k = 0; k < STREAMS_REF; k++) {
             *per[k] = periods[lcg(&x) % (sizeof periods / sizeof periods[0])];
             uint64_t p = (uint64_t)*per[k] * 1000u;
@@ -1115,7 +1115,8 @@ static void telemetry_pick_matches_search(void **state)
         }
         c.fb_none = (lcg(&x) >> 30) == 0u;
         node_telemetry_reschedule(&c); /* keeps these deadlines (none is a period ahead) */
-        if ((lcg(&x) >> 28) == 0u) { /* every stream off or at the end of time */
+        /* sometimes every stream off or at the end of time */
+        if ((lcg(&x) >> 28) == 0u) {
             for (unsigned k = 0; k < STREAMS_REF; k++) {
                 *nx[k] = (lcg(&x) >> 31) != 0u ? UINT64_MAX : *nx[k];
             }
@@ -1154,7 +1155,8 @@ static void telemetry_pick_matches_search(void **state)
             }
             c.now_us += (lcg(&x) >> 29) == 0u ? 7000u : 1000u;
             if ((lcg(&x) >> 26) == 0u) { /* a parameter write: another period, rescheduled */
-                *per[lcg(&x) % STREAMS_REF] = periods[lcg(&x) % (sizeof periods / sizeof periods[0])];
+                *per[lcg(&x) % STREAMS_REF] =
+                    periods[lcg(&x) % (sizeof periods / sizeof periods[0])];
                 node_telemetry_reschedule(&c);
             }
         }

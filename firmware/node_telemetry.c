@@ -21,19 +21,30 @@ static uint32_t joint_period(const node_core_t *c)
 /* The streams in the order that breaks ties. */
 #define STREAMS 5u
 
-/* The deadline and period of every stream (period 0: off). */
-static void streams(node_core_t *c, uint64_t *next[STREAMS], uint32_t period[STREAMS])
+/* Stream k's deadline and, in *period_ms, its period (0: off); NULL for k >= STREAMS. The one
+ * place that maps a stream's number to its fields. */
+static uint64_t *stream_at(node_core_t *c, unsigned k, uint32_t *period_ms)
 {
-    next[0] = &c->next_ls_us;
-    next[1] = &c->next_foot_us;
-    next[2] = &c->next_hb_us;
-    next[3] = &c->next_diag_us;
-    next[4] = &c->next_joint_us;
-    period[0] = c->p.leg_state_ms;
-    period[1] = c->p.foot_ms;
-    period[2] = c->p.heartbeat_ms;
-    period[3] = c->p.diag_ms;
-    period[4] = joint_period(c);
+    switch (k) {
+    case 0u:
+        *period_ms = c->p.leg_state_ms;
+        return &c->next_ls_us;
+    case 1u:
+        *period_ms = c->p.foot_ms;
+        return &c->next_foot_us;
+    case 2u:
+        *period_ms = c->p.heartbeat_ms;
+        return &c->next_hb_us;
+    case 3u:
+        *period_ms = c->p.diag_ms;
+        return &c->next_diag_us;
+    case 4u:
+        *period_ms = joint_period(c);
+        return &c->next_joint_us;
+    default:
+        *period_ms = 0u;
+        return NULL;
+    }
 }
 
 /* One stream into the running earliest deadline (*t) and its stream (*k): a stream that is
@@ -48,7 +59,7 @@ static void sooner(uint64_t *t, unsigned *k, unsigned stream, uint32_t period_ms
 
 /* The earliest deadline of a stream that is on (UINT64_MAX: all off) and that stream, the one
  * node_telemetry's pick would choose among the streams due then; field by field, not through
- * streams(): it runs in every tick that sends telemetry. */
+ * stream_at(): it runs in every tick that sends telemetry. */
 static void earliest(node_core_t *c)
 {
     uint64_t t = UINT64_MAX;
@@ -253,44 +264,19 @@ void node_telemetry(node_core_t *c, const node_sense_t *in, bool outputs_on, nod
      * Only a deadline at UINT64_MAX itself is left to the search (tests/target/
      * test_fast_paths). */
     unsigned pick = c->next_tm_k;
-    uint64_t *next_us;
-    uint32_t period_ms;
-    switch (pick) {
-    case 0u:
-        next_us = &c->next_ls_us;
-        period_ms = c->p.leg_state_ms;
-        break;
-    case 1u:
-        next_us = &c->next_foot_us;
-        period_ms = c->p.foot_ms;
-        break;
-    case 2u:
-        next_us = &c->next_hb_us;
-        period_ms = c->p.heartbeat_ms;
-        break;
-    case 3u:
-        next_us = &c->next_diag_us;
-        period_ms = c->p.diag_ms;
-        break;
-    case 4u:
-        next_us = &c->next_joint_us;
-        period_ms = joint_period(c);
-        break;
-    default: {
-        uint64_t *next[STREAMS];
-        uint32_t period[STREAMS];
-        streams(c, next, period);
+    if (pick == STREAMS) {
         for (unsigned k = 0; k < STREAMS; k++) {
-            if (period[k] != 0u && c->now_us >= *next[k] &&
-                (pick == STREAMS || *next[k] < *next[pick])) {
+            uint32_t per;
+            uint32_t per_pick;
+            const uint64_t *nk = stream_at(c, k, &per);
+            const uint64_t *np = stream_at(c, pick, &per_pick);
+            if (per != 0u && c->now_us >= *nk && (np == NULL || *nk < *np)) {
                 pick = k;
             }
         }
-        next_us = pick != STREAMS ? next[pick] : NULL;
-        period_ms = pick != STREAMS ? period[pick] : 0u;
-        break;
     }
-    }
+    uint32_t period_ms;
+    uint64_t *next_us = stream_at(c, pick, &period_ms);
     bool go = next_us != NULL && due(c->now_us, next_us, period_ms);
     earliest(c);
     if (!go) {

@@ -48,6 +48,17 @@ static inline float lm_ceil(float x)
  * compares it with the x - floorf(x) form. */
 static inline float lm_wrap01(float x)
 {
+    /* The tick's phases lie in [-1, 1): there the floor is 0 or -1, known without the integer
+     * conversion. x + 1 is the general path's x - (t - 1) with t - 1 = -1, the same rounding;
+     * +0 as below. */
+    if (x >= 0.0f) {
+        if (x < 1.0f) {
+            return x + 0.0f;
+        }
+    } else if (x >= -1.0f) {
+        float r = x + 1.0f;
+        return r >= 1.0f ? 0.0f : r;
+    }
     if (!(fabsf(x) < 2147483648.0f)) {
         return 0.0f;
     }
@@ -62,7 +73,13 @@ static inline float lm_wrap01(float x)
 /* Wraps x into [-0.5, 0.5): the shortest signed distance between two phases. Non-finite: 0. */
 static inline float lm_wrap_half(float x)
 {
-    float r = lm_wrap01(x + 0.5f) - 0.5f;
+    float y = x + 0.5f;
+    if (y >= 0.0f && y < 1.0f) {
+        /* What the general path gives: (y + 0) - 0.5 is y - 0.5, and it stays below 0.5 (y is
+         * at most 1 - 2^-24, and from 0.5 up y - 0.5 is exact), so the check never fires. */
+        return y - 0.5f;
+    }
+    float r = lm_wrap01(y) - 0.5f;
     return (r >= 0.5f) ? -0.5f : r;
 }
 

@@ -182,9 +182,8 @@ static bool pack_foot(const node_core_t *c, proto_frame_t *f)
     m.y = lm_clamp(foot[1] - c->p.hip_y, -3.2768f, 3.2767f, &ok);
     m.z = lm_clamp(foot[2] - c->p.hip_z, -3.2768f, 3.2767f, &ok);
     m.stage = (uint8_t)node_leg_timing(&c->leg)->stage;
-    /* Already in [0, 1) but for a transition's rounding to 1: lm_wrap01 would return it + 0. */
-    float s = node_leg_timing(&c->leg)->step_phase;
-    m.step_phase = s >= 0.0f && s < 1.0f ? s + 0.0f : lm_wrap01(s);
+    /* Already in [0, 1) but for a transition's rounding to 1. */
+    m.step_phase = lm_wrap01(node_leg_timing(&c->leg)->step_phase);
     return proto_pack_foot((uint8_t)c->cfg.node_id, &m, f) == PROTO_OK;
 }
 

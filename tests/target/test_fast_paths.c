@@ -540,6 +540,25 @@ static void wrap_matches_floorf_form(void **state)
         wrap_check((float)i * 1.0e-5f * (float)LEG_TEST_SCALE);
         n++;
     }
+    /* The fast paths' ranges, [-1, 0) and [0, 1) of x and of x + 0.5: both ends of every
+     * binade in them (the 64 lowest and highest significands, both signs), and a stride over
+     * all of their bit patterns. */
+    for (uint32_t e = 0; e <= 127u; e++) {
+        for (uint32_t m = 0; m < 64u; m++) {
+            uint32_t lo = (e << 23) | m;
+            uint32_t hi = (e << 23) | (0x7FFFFFu - m);
+            wrap_check(float_of(lo));
+            wrap_check(float_of(hi));
+            wrap_check(float_of(lo | 0x80000000u));
+            wrap_check(float_of(hi | 0x80000000u));
+            n += 4u;
+        }
+    }
+    for (uint32_t b = 0; b < 0x3F800000u; b += 0x3F800000u / (200000u / (uint32_t)LEG_TEST_SCALE)) {
+        wrap_check(float_of(b));
+        wrap_check(float_of(b | 0x80000000u));
+        n += 2u;
+    }
     for (int32_t k = -64; k <= 64; k++) {
         float x = (float)k;
         wrap_check(nextafterf(x, -INFINITY));

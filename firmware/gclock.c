@@ -5,7 +5,6 @@
 
 #include "legmath.h"
 
-#define GCLOCK_RATE_MAX 20.0f /* cycles per second: the GAIT_CLOCK range */
 #define GCLOCK_TRIM_MAX 0.05f /* |trim| bound, cycles per second: crystals are far better */
 
 void gclock_config_default(gclock_config_t *cfg)
@@ -70,6 +69,12 @@ gclock_result_t gclock_sample(gclock_t *g, float phase, float rate, uint16_t seq
     if (!(phase >= 0.0f && phase < 1.0f && rate >= 0.0f && rate <= GCLOCK_RATE_MAX)) {
         return GCLOCK_INVALID;
     }
+    return gclock_sample_in_range(g, phase, rate, seq, gait, mode, rx_us);
+}
+
+gclock_result_t gclock_sample_in_range(gclock_t *g, float phase, float rate, uint16_t seq,
+                                       uint8_t gait, uint8_t mode, uint64_t rx_us)
+{
     bool restart = false;
     if (g->locked) {
         uint16_t d = (uint16_t)(seq - g->last_seq);

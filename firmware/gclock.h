@@ -62,10 +62,20 @@ void gclock_init(gclock_t *g, const gclock_config_t *cfg);
  * reference is ignored. */
 void gclock_advance(gclock_t *g, uint64_t now_us);
 
-/* Feeds one sample received at rx_us: phase [0,1), rate (cycles/s, >= 0), sequence, gait and
- * mode. Returns what it did; ignored samples change nothing. */
+/* The largest rate a sample may carry, cycles per second: the GAIT_CLOCK range. */
+#define GCLOCK_RATE_MAX 20.0f
+
+/* Feeds one sample received at rx_us: phase [0,1), rate (cycles/s, 0..GCLOCK_RATE_MAX),
+ * sequence, gait and mode. Returns what it did; ignored samples (GCLOCK_INVALID for a phase or
+ * rate out of range, NaN or Inf) change nothing. */
 gclock_result_t gclock_sample(gclock_t *g, float phase, float rate, uint16_t seq, uint8_t gait,
                               uint8_t mode, uint64_t rx_us);
+
+/* gclock_sample for a phase and rate already known to be in range, as proto_unpack_gait_clock
+ * gives them (every raw value of both: tests/target/test_fast_paths): the node's path, without
+ * checking them again. Out of range the tracker's state is undefined, never an error. */
+gclock_result_t gclock_sample_in_range(gclock_t *g, float phase, float rate, uint16_t seq,
+                                       uint8_t gait, uint8_t mode, uint64_t rx_us);
 
 /* Estimated phase at t_us (>= the reference time) without changing the tracker. */
 float gclock_phase_at(const gclock_t *g, uint64_t t_us);

@@ -58,8 +58,9 @@ void node_clock_sample(node_core_t *c, const node_event_t *e)
         }
         c->gait_ok = m->gait;
     }
+    /* The unpack gave the phase and rate in the tracker's ranges. */
     gclock_result_t r =
-        gclock_sample(&c->clk, m->phase, m->phase_rate, m->seq, m->gait, m->mode, e->t_us);
+        gclock_sample_in_range(&c->clk, m->phase, m->phase_rate, m->seq, m->gait, m->mode, e->t_us);
     switch (r) {
     case GCLOCK_DUPLICATE:
         node_drop(c, NODE_DROP_DUPLICATE);

@@ -158,6 +158,11 @@ void node_telemetry(node_core_t *c, const node_sense_t *in, bool outputs_on, nod
  * the command the drives had (the last tick's; 0 while the outputs were off). */
 void node_telemetry_joint_sample(node_core_t *c, const node_sense_t *in);
 
+/* FOOT of m into *f, the foot offsets clamped to the field's +-3.2768 m when they are beyond it
+ * (a leg cannot reach that far; *m then holds the clamped values). False when it still does
+ * not pack (a stage or step phase out of range). */
+bool node_telemetry_pack_foot(uint8_t node_id, proto_foot_t *m, proto_frame_t *f);
+
 /* ---- node_ladder.c: gait clock samples and the timeout ladder ---- */
 
 /* A GAIT_CLOCK event into the tracker (drops counted). */

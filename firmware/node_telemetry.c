@@ -173,18 +173,32 @@ static bool pack_leg_state(const node_core_t *c, bool outputs_on, proto_frame_t 
     return proto_pack_leg_state((uint8_t)c->cfg.node_id, &m, f) == PROTO_OK;
 }
 
+bool node_telemetry_pack_foot(uint8_t node_id, proto_foot_t *m, proto_frame_t *f)
+{
+    /* Packed as it is first: the pack refuses what the clamp would change, and takes the rest
+     * as the clamped values would be taken (test_fast_paths). */
+    proto_status_t st = proto_pack_foot(node_id, m, f);
+    if (st != PROTO_OK) {
+        bool clamped = false;
+        m->x = lm_clamp(m->x, -3.2768f, 3.2767f, &clamped);
+        m->y = lm_clamp(m->y, -3.2768f, 3.2767f, &clamped);
+        m->z = lm_clamp(m->z, -3.2768f, 3.2767f, &clamped);
+        st = proto_pack_foot(node_id, m, f);
+    }
+    return st == PROTO_OK;
+}
+
 static bool pack_foot(const node_core_t *c, proto_frame_t *f)
 {
     proto_foot_t m;
-    bool ok = true;
     const float *foot = node_leg_foot(&c->leg);
-    m.x = lm_clamp(foot[0] - c->p.hip_x, -3.2768f, 3.2767f, &ok);
-    m.y = lm_clamp(foot[1] - c->p.hip_y, -3.2768f, 3.2767f, &ok);
-    m.z = lm_clamp(foot[2] - c->p.hip_z, -3.2768f, 3.2767f, &ok);
+    m.x = foot[0] - c->p.hip_x;
+    m.y = foot[1] - c->p.hip_y;
+    m.z = foot[2] - c->p.hip_z;
     m.stage = (uint8_t)node_leg_timing(&c->leg)->stage;
     /* Already in [0, 1) but for a transition's rounding to 1. */
     m.step_phase = lm_wrap01(node_leg_timing(&c->leg)->step_phase);
-    return proto_pack_foot((uint8_t)c->cfg.node_id, &m, f) == PROTO_OK;
+    return node_telemetry_pack_foot((uint8_t)c->cfg.node_id, &m, f);
 }
 
 static bool pack_diag(node_core_t *c, const node_sense_t *in, proto_frame_t *f)

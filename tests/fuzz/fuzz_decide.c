@@ -245,7 +245,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             node_event_t *e = &ev[n_ev++];
             e->kind = NODE_EV_CLOCK;
             e->t_us = now;
-            e->u.clock.phase = (float)(master.phase - floor(master.phase));
+            /* as an unpack gives it: in [0, 1), where the float of a fraction may round to 1 */
+            float ph = (float)(master.phase - floor(master.phase));
+            e->u.clock.phase = ph < 1.0f ? ph : 0.0f;
             e->u.clock.phase_rate = master.rate;
             e->u.clock.seq = ++seq;
             e->u.clock.gait = master.gait;

@@ -19,7 +19,9 @@
  *   - gait_transition_steps, one ceil after its loop, against a ceilf per leg, and the
  *     plans' shifts against lm_wrap_half;
  *   - node_step_toward, one comparison for an uncut step, against the three-comparison form;
- *   - gclock_sample's range check without finiteness tests against the form with them;
+ *   - gclock_sample's range check without finiteness tests against the form with them, and
+ *     every phase and rate proto_unpack_gait_clock gives in the ranges of that check, which
+ *     the node's gclock_sample_in_range does not repeat;
  *   - traj_update's command check, run only when the command's bits change, against the
  *     status of a check every tick;
  *   - traj_step, traj_update without its configuration and timing checks, against
@@ -27,6 +29,8 @@
  *   - leg_ik_solve_sealed, which takes the caller's word for the seal, against leg_ik_solve
  *     (status and angles bit for bit) on sealed geometries over a grid of goals, out of reach
  *     and non-finite ones included;
+ *   - node_telemetry_pack_foot, which clamps the foot offsets only when the pack refuses them,
+ *     against the form that clamped them first (frames and refusals);
  *   - gait_build_over, which leaves the legs past the leg count as an earlier build left
  *     them, against gait_build (the gait's bytes), over chains of builds into one gait. */
 #include <stdarg.h>
@@ -44,6 +48,7 @@
 #include "gclock.h"
 #include "leg_ik.h"
 #include "legmath.h"
+#include "legproto.h"
 #include "node_leg.h"
 #include "node_svc.h"
 #include "traj.h"
@@ -893,6 +898,129 @@ static void clock_sample_range_matches(void **state)
     print_message("gclock_sample: %u samples, %u refused, as the finite-test form\n", n, refused);
 }
 
+/* FOOT as node_telemetry packed it: every offset clamped first. */
+static bool ref_pack_foot(uint8_t node, proto_foot_t m, proto_frame_t *f)
+{
+    bool ok = true;
+    m.x = lm_clamp(m.x, -3.2768f, 3.2767f, &ok);
+    m.y = lm_clamp(m.y, -3.2768f, 3.2767f, &ok);
+    m.z = lm_clamp(m.z, -3.2768f, 3.2767f, &ok);
+    return proto_pack_foot(node, &m, f) == PROTO_OK;
+}
+
+/* node_telemetry_pack_foot packs first and clamps only what the pack refuses: the same
+ * frames, or the same refusal, as the clamp-first form. Offsets within 64 ulps of both ends of
+ * the field and of the pack's rounding limits, non-finite ones, and random mixes of them with
+ * good and bad stages and step phases. */
+static void foot_pack_matches_clamp_first(void **state)
+{
+    (void)state;
+    static const float ends[] = {3.2767f, 3.2768f, 3.27675f, 3.27685f, 3.2769f, 0.0f,
+                                 0.25f,   1e9f,    FLT_MAX,  INFINITY, NAN};
+    float vals[2u * (sizeof ends / sizeof ends[0]) * 129u];
+    unsigned nv = 0;
+    for (unsigned i = 0; i < sizeof ends / sizeof ends[0]; i++) {
+        for (int d = -64; d <= 64; d++) {
+            float v = ends[i];
+            for (int k = 0; k < (d < 0 ? -d : d) && isfinite(v); k++) {
+                v = nextafterf(v, d < 0 ? -INFINITY : INFINITY);
+            }
+            if (d != 0 && !isfinite(ends[i])) {
+                continue;
+            }
+            vals[nv++] = v;
+            vals[nv++] = -v;
+        }
+    }
+    static const float phases[] = {0.0f, 0.5f, 0.99609375f, 0.998f, 1.0f, -0.001f, NAN};
+    uint32_t x = 99u;
+    unsigned n = 0;
+    unsigned refused = 0;
+    unsigned clamped = 0;
+    for (unsigned i = 0; i < 3u * nv + 40000u / (unsigned)LEG_TEST_SCALE; i++) {
+        proto_foot_t m = {0};
+        if (i < 3u * nv) { /* each value in each coordinate, the others in range */
+            float *c[3] = {&m.x, &m.y, &m.z};
+            m.x = 0.1f;
+            m.y = -0.2f;
+            m.z = -0.3f;
+            *c[i % 3u] = vals[i / 3u];
+            m.step_phase = 0.5f;
+        } else {
+            m.x = vals[lcg(&x) % nv];
+            m.y = vals[lcg(&x) % nv];
+            m.z = vals[lcg(&x) % nv];
+            m.stage = (uint8_t)((lcg(&x) >> 28) % 3u);
+            m.step_phase = phases[(lcg(&x) >> 28) % (sizeof phases / sizeof phases[0])];
+        }
+        proto_frame_t a;
+        proto_frame_t b;
+        memset(&a, 0xA5, sizeof a);
+        memset(&b, 0xA5, sizeof b);
+        bool want = ref_pack_foot(3u, m, &a);
+        proto_foot_t mm = m;
+        bool got = node_telemetry_pack_foot(3u, &mm, &b);
+        if (got != want || (want && memcmp(&a, &b, sizeof a) != 0)) {
+            fail_msg("FOOT of (%g, %g, %g, %u, %g): %d against the clamp-first form's %d",
+                     (double)m.x, (double)m.y, (double)m.z, (unsigned)m.stage, (double)m.step_phase,
+                     got, want);
+        }
+        refused += !want;
+        clamped += want && (bits_of(mm.x) != bits_of(m.x) || bits_of(mm.y) != bits_of(m.y) ||
+                            bits_of(mm.z) != bits_of(m.z));
+        n++;
+    }
+    assert_true(refused > 0u && clamped > n / 8u);
+    print_message("node_telemetry_pack_foot: %u FOOT frames as the clamp-first form (%u clamped, "
+                  "%u refused)\n",
+                  n, clamped, refused);
+}
+
+/* A GAIT_CLOCK frame with the raw phase and rate, as the master sends them. */
+static proto_status_t unpack_clock_raw(uint32_t phase_raw, uint32_t rate_raw, proto_gait_clock_t *m)
+{
+    proto_frame_t f = {PROTO_ID(PROTO_FC_GAIT_CLOCK, PROTO_NODE_BROADCAST), 8, 0, {0}};
+    f.data[0] = (uint8_t)phase_raw;
+    f.data[1] = (uint8_t)(phase_raw >> 8);
+    f.data[2] = (uint8_t)rate_raw;
+    f.data[3] = (uint8_t)(rate_raw >> 8);
+    f.data[6] = PROTO_GAIT_WALK;
+    f.data[7] = PROTO_CLOCK_RUN;
+    return proto_unpack_gait_clock(&f, m);
+}
+
+/* The node feeds the tracker through gclock_sample_in_range, without its range check: every
+ * phase and rate proto_unpack_gait_clock takes lies in the tracker's ranges, and every raw
+ * rate beyond them is refused. All 65,536 raw phases and all 65,536 raw rates. */
+static void clock_unpack_in_tracker_range(void **state)
+{
+    (void)state;
+    unsigned taken = 0;
+    for (uint32_t raw = 0; raw <= 0xFFFFu; raw++) {
+        proto_gait_clock_t m;
+        assert_int_equal(unpack_clock_raw(raw, 1000u, &m), PROTO_OK);
+        if (!(m.phase >= 0.0f && m.phase < 1.0f)) {
+            fail_msg("raw phase %lu unpacks to %g, outside [0, 1)", (unsigned long)raw,
+                     (double)m.phase);
+        }
+        proto_status_t st = unpack_clock_raw(0xFFFFu - raw, raw, &m);
+        if (st == PROTO_OK) {
+            taken++;
+            if (!(m.phase_rate >= 0.0f && m.phase_rate <= GCLOCK_RATE_MAX)) {
+                fail_msg("raw rate %lu unpacks to %g, outside [0, %g]", (unsigned long)raw,
+                         (double)m.phase_rate, (double)GCLOCK_RATE_MAX);
+            }
+        } else {
+            assert_int_equal(st, PROTO_E_RANGE);
+        }
+    }
+    /* the table's rate range ends where the tracker's does: 20000 x 0.001 */
+    assert_int_equal(taken, 20001u);
+    print_message("proto_unpack_gait_clock: 65536 raw phases in [0, 1), %u raw rates taken, all "
+                  "in [0, %g]\n",
+                  taken, (double)GCLOCK_RATE_MAX);
+}
+
 /* traj_update checks a command only when its bits differ from the last accepted one. That is
  * the same as checking it every tick because the kept command always passes the check: over
  * sequences of good, edge and bad commands, repeats of the kept one and of refused ones, the
@@ -1295,6 +1423,8 @@ int main(void)
         cmocka_unit_test(steps_match_ceil_per_leg),
         cmocka_unit_test(step_toward_matches),
         cmocka_unit_test(clock_sample_range_matches),
+        cmocka_unit_test(clock_unpack_in_tracker_range),
+        cmocka_unit_test(foot_pack_matches_clamp_first),
         cmocka_unit_test(traj_command_cache_matches),
         cmocka_unit_test(traj_step_matches_update),
         cmocka_unit_test(traj_output_is_finite_form),

@@ -378,7 +378,7 @@ void gait_leg_timing(gait_leg_t leg, float phase, gait_timing_t *out)
     if (out == NULL) {
         return;
     }
-    out->step_phase = lm_wrap01(gait_phase_or_zero(phase) - leg.trigger);
+    out->step_phase = lm_wrap01_fast(gait_phase_or_zero(phase) - leg.trigger);
     /* the range refuses NaN and Inf itself: gait_duty_valid without its finiteness test */
     out->duty = leg.duty > 0.0f && leg.duty <= 1.0f ? leg.duty : 1.0f;
     out->step_cycles = 1.0f;

@@ -105,7 +105,7 @@ gclock_result_t gclock_sample_in_range(gclock_t *g, float phase, float rate, uin
         return first ? GCLOCK_FIRST : GCLOCK_JUMP;
     }
     gclock_advance_inline(g, rx_us);
-    float predicted = lm_wrap01(g->phase_ref + g->pending);
+    float predicted = lm_wrap01_fast(g->phase_ref + g->pending);
     float residual = lm_wrap_half(phase + rate * g->cfg.latency_s - predicted);
     float mag = residual < 0.0f ? -residual : residual;
     if (mag >= g->cfg.jump_min) {

@@ -121,7 +121,7 @@ static LM_HOT void gclock_advance_inline(gclock_t *g, uint64_t now_us)
     bool clamped = false;
     float corr = lm_clamp(g->pending, -step_max, step_max, &clamped);
     g->pending -= corr;
-    g->phase_ref = lm_wrap01(g->phase_ref + gclock_rate(g) * dt + corr);
+    g->phase_ref = lm_wrap01_fast(g->phase_ref + gclock_rate(g) * dt + corr);
     g->t_ref_us = now_us;
 }
 

@@ -24,6 +24,15 @@
 #define LM_HOT inline
 #endif
 
+/* On a small wrapper of the tick's path around a function of another unit (a generated
+ * unpack): with link-time optimisation its callee is inlined into it, so that the checks its
+ * caller has already made fold away. The results are the same either way. */
+#if defined(__GNUC__)
+#define LM_FLATTEN __attribute__((flatten))
+#else
+#define LM_FLATTEN
+#endif
+
 /* True when x is neither NaN nor +-Inf. Inline: it sits in every input check of the tick. */
 static inline bool lm_is_finite(float x)
 {
@@ -48,17 +57,6 @@ static inline float lm_ceil(float x)
  * compares it with the x - floorf(x) form. */
 static inline float lm_wrap01(float x)
 {
-    /* The tick's phases lie in [-1, 1): there the floor is 0 or -1, known without the integer
-     * conversion. x + 1 is the general path's x - (t - 1) with t - 1 = -1, the same rounding;
-     * +0 as below. */
-    if (x >= 0.0f) {
-        if (x < 1.0f) {
-            return x + 0.0f;
-        }
-    } else if (x >= -1.0f) {
-        float r = x + 1.0f;
-        return r >= 1.0f ? 0.0f : r;
-    }
     if (!(fabsf(x) < 2147483648.0f)) {
         return 0.0f;
     }
@@ -68,6 +66,23 @@ static inline float lm_wrap01(float x)
      * +0 turns the -0 of x = -0 into the +0 that x - floorf(x) gives, and changes nothing
      * else. */
     return r >= 1.0f ? 0.0f : r + 0.0f;
+}
+
+/* lm_wrap01, bit for bit, in fewer instructions for x in [-1, 1), where the tick's phases and
+ * their differences lie: the floor there is 0 or -1, known without the integer conversion.
+ * About 30 bytes more per use than lm_wrap01, so for the tick's path only
+ * (tests/target/test_fast_paths). */
+static inline float lm_wrap01_fast(float x)
+{
+    if (x >= 0.0f) {
+        if (x < 1.0f) {
+            return x + 0.0f; /* +0 as in lm_wrap01 */
+        }
+    } else if (x >= -1.0f) {
+        float r = x + 1.0f; /* lm_wrap01's x - (t - 1) with t - 1 = -1: the same rounding */
+        return r >= 1.0f ? 0.0f : r;
+    }
+    return lm_wrap01(x);
 }
 
 /* Wraps x into [-0.5, 0.5): the shortest signed distance between two phases. Non-finite: 0. */

@@ -61,9 +61,12 @@ static verdict_t event(node_sense_t *in, proto_status_t ps)
 }
 
 /* One frame (the frame itself is counted by the caller): an event in *ev, a protected frame
- * still to authenticate, or a drop counted in *in. authenticated: the verifier released it. */
-static verdict_t classify(const node_t *n, const proto_frame_t *f, uint64_t t_us,
-                          bool authenticated, node_event_t *ev, node_sense_t *in)
+ * still to authenticate, or a drop counted in *in. authenticated: the verifier released it.
+ * Flattened: the generated unpacks are inlined, each called once here, as the board's image
+ * would inline them anyway, but also in an image that calls them elsewhere (bench_node's);
+ * the checks of the gait clock's id its test below has made then fold away. */
+LM_FLATTEN static verdict_t classify(const node_t *n, const proto_frame_t *f, uint64_t t_us,
+                                     bool authenticated, node_event_t *ev, node_sense_t *in)
 {
     /* The gait clock first, the frame of most ticks that receive one: what the switch below
      * does for it, without the addressing it does not need. */
@@ -92,22 +95,15 @@ static verdict_t classify(const node_t *n, const proto_frame_t *f, uint64_t t_us
         ev->kind = NODE_EV_ESTOP;
         return event(in, proto_unpack_estop(f, &m));
     }
-    case PROTO_FC_GAIT_CLOCK:
+    case PROTO_FC_GAIT_CLOCK: /* the broadcast one was taken above */
     case PROTO_FC_MOTION:
         if (!bcast) {
             dropped(in, NODE_DROP_UNKNOWN_ID); /* these exist only as broadcasts */
             return V_DROP;
         }
-        if (fc == PROTO_FC_GAIT_CLOCK) {
-            ev->kind = NODE_EV_CLOCK;
-            if (event(in, proto_unpack_gait_clock(f, &ev->u.clock)) == V_DROP) {
-                return V_DROP;
-            }
-        } else {
-            ev->kind = NODE_EV_MOTION;
-            if (event(in, proto_unpack_motion(f, &ev->u.motion)) == V_DROP) {
-                return V_DROP;
-            }
+        ev->kind = NODE_EV_MOTION;
+        if (event(in, proto_unpack_motion(f, &ev->u.motion)) == V_DROP) {
+            return V_DROP;
         }
         return authentic(n, authenticated);
     case PROTO_FC_NODE_CMD:

@@ -224,7 +224,7 @@ static void advance_clock(node_leg_t *leg, const node_leg_input_t *in)
     } else if (leg->off == 0.0f) {
         leg->clock = in->phase; /* already in [0, 1): lm_wrap01 would return it unchanged */
     } else {
-        leg->clock = lm_wrap01(in->phase - leg->off);
+        leg->clock = lm_wrap01_fast(in->phase - leg->off);
     }
     if (leg->in_transition) {
         float du = lm_wrap_half(leg->clock - before);

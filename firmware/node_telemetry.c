@@ -197,7 +197,7 @@ static bool pack_foot(const node_core_t *c, proto_frame_t *f)
     m.z = foot[2] - c->p.hip_z;
     m.stage = (uint8_t)node_leg_timing(&c->leg)->stage;
     /* Already in [0, 1) but for a transition's rounding to 1. */
-    m.step_phase = lm_wrap01(node_leg_timing(&c->leg)->step_phase);
+    m.step_phase = lm_wrap01_fast(node_leg_timing(&c->leg)->step_phase);
     return node_telemetry_pack_foot((uint8_t)c->cfg.node_id, &m, f);
 }
 

@@ -9,7 +9,8 @@
  *     Inf themselves, against the forms with a finiteness test per field;
  *   - gait_leg_timing and gait_stage_of, which wrap the step phase once, against the forms
  *     that wrapped it twice (bit for bit);
- *   - the inline lm_wrap01 and lm_wrap_half against x - floorf(x), lm_ceil against ceilf;
+ *   - the inline lm_wrap01, lm_wrap01_fast and lm_wrap_half against x - floorf(x), lm_ceil
+ *     against ceilf;
  *   - gait_build, one pass over the table that does not wrap the triggers for offset 0,
  *     against gait_lookup, gait_set_duty and a wrap of every trigger (the gait's bytes, its
  *     padding included); that everything it builds passes gait_check; and
@@ -503,6 +504,7 @@ static float ref_wrap_half(float x)
 static void wrap_check(float x)
 {
     if (bits_of(lm_wrap01(x)) != bits_of(ref_wrap01(x)) ||
+        bits_of(lm_wrap01_fast(x)) != bits_of(ref_wrap01(x)) ||
         bits_of(lm_wrap_half(x)) != bits_of(ref_wrap_half(x))) {
         fail_msg("wrap of 0x%08lx differs from the floorf form", (unsigned long)bits_of(x));
     }
@@ -513,8 +515,9 @@ static void wrap_check(float x)
     }
 }
 
-/* The inline lm_wrap01 (no finiteness test, no floor call), lm_wrap_half on it and lm_ceil
- * against x - floorf(x), its half-cycle form and ceilf: bit for bit, signed zeros included. */
+/* The inline lm_wrap01 (no finiteness test, no floor call), lm_wrap01_fast (no conversion in
+ * [-1, 1)), lm_wrap_half and lm_ceil against x - floorf(x), its half-cycle form and ceilf: bit
+ * for bit, signed zeros included. */
 static void wrap_matches_floorf_form(void **state)
 {
     (void)state;
@@ -571,7 +574,8 @@ static void wrap_matches_floorf_form(void **state)
         wrap_check(nextafterf(x, INFINITY));
         n += 3u;
     }
-    print_message("lm_wrap01, lm_wrap_half, lm_ceil: %u values bit-identical to the floorf and "
+    print_message("lm_wrap01, lm_wrap01_fast, lm_wrap_half, lm_ceil: %u values bit-identical to "
+                  "the floorf and "
                   "ceilf forms\n",
                   n);
 }

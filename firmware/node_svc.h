@@ -163,6 +163,11 @@ void node_telemetry_joint_sample(node_core_t *c, const node_sense_t *in);
  * not pack (a stage or step phase out of range). */
 bool node_telemetry_pack_foot(uint8_t node_id, proto_foot_t *m, proto_frame_t *f);
 
+/* LEG_STATE of m into *f, the joint angles clamped to the field's +-3.1416 rad when they are
+ * beyond it (*m then holds the clamped values). False when it still does not pack (a state,
+ * stage or IK status out of range). */
+bool node_telemetry_pack_leg_state(uint8_t node_id, proto_leg_state_t *m, proto_frame_t *f);
+
 /* ---- node_ladder.c: gait clock samples and the timeout ladder ---- */
 
 /* A GAIT_CLOCK event into the tracker (drops counted). */

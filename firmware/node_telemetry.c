@@ -151,13 +151,26 @@ static bool pack_heartbeat(node_core_t *c, proto_frame_t *f)
     return proto_pack_heartbeat((uint8_t)c->cfg.node_id, &m, f) == PROTO_OK;
 }
 
+bool node_telemetry_pack_leg_state(uint8_t node_id, proto_leg_state_t *m, proto_frame_t *f)
+{
+    /* Packed as it is first, as FOOT is (test_fast_paths). */
+    proto_status_t st = proto_pack_leg_state(node_id, m, f);
+    if (st != PROTO_OK) {
+        bool clamped = false;
+        for (unsigned j = 0; j < PROTO_JOINTS; j++) {
+            m->joint[j] = lm_clamp(m->joint[j], -3.1416f, 3.1416f, &clamped);
+        }
+        st = proto_pack_leg_state(node_id, m, f);
+    }
+    return st == PROTO_OK;
+}
+
 static bool pack_leg_state(const node_core_t *c, bool outputs_on, proto_frame_t *f)
 {
     proto_leg_state_t m;
-    bool ok = true;
     const float *q = node_leg_q(&c->leg);
     for (unsigned j = 0; j < PROTO_JOINTS; j++) {
-        m.joint[j] = lm_clamp(q[j], -3.1416f, 3.1416f, &ok);
+        m.joint[j] = q[j];
     }
     uint8_t ik = node_leg_ik_status(&c->leg);
     m.state = (uint8_t)c->st.state;
@@ -170,7 +183,7 @@ static bool pack_leg_state(const node_core_t *c, bool outputs_on, proto_frame_t 
     fl |= outputs_on ? 0u : PROTO_LEGF_OUTPUTS_OFF;
     fl |= (c->err_latched != 0u) ? PROTO_LEGF_FAULT : 0u;
     m.flags = fl;
-    return proto_pack_leg_state((uint8_t)c->cfg.node_id, &m, f) == PROTO_OK;
+    return node_telemetry_pack_leg_state((uint8_t)c->cfg.node_id, &m, f);
 }
 
 bool node_telemetry_pack_foot(uint8_t node_id, proto_foot_t *m, proto_frame_t *f)

@@ -30,8 +30,9 @@
  *   - leg_ik_solve_sealed, which takes the caller's word for the seal, against leg_ik_solve
  *     (status and angles bit for bit) on sealed geometries over a grid of goals, out of reach
  *     and non-finite ones included;
- *   - node_telemetry_pack_foot, which clamps the foot offsets only when the pack refuses them,
- *     against the form that clamped them first (frames and refusals);
+ *   - node_telemetry_pack_foot and node_telemetry_pack_leg_state, which clamp the foot offsets
+ *     and the joint angles only when the pack refuses them, against the forms that clamped
+ *     them first (frames and refusals);
  *   - gait_build_over, which leaves the legs past the leg count as an earlier build left
  *     them, against gait_build (the gait's bytes), over chains of builds into one gait. */
 #include <stdarg.h>
@@ -980,6 +981,87 @@ static void foot_pack_matches_clamp_first(void **state)
                   n, clamped, refused);
 }
 
+/* LEG_STATE as node_telemetry packed it: every angle clamped first. */
+static bool ref_pack_leg_state(uint8_t node, proto_leg_state_t m, proto_frame_t *f)
+{
+    bool ok = true;
+    for (unsigned j = 0; j < PROTO_JOINTS; j++) {
+        m.joint[j] = lm_clamp(m.joint[j], -3.1416f, 3.1416f, &ok);
+    }
+    return proto_pack_leg_state(node, &m, f) == PROTO_OK;
+}
+
+/* node_telemetry_pack_leg_state, as foot_pack_matches_clamp_first for FOOT: angles within 64
+ * ulps of both ends of the field and of the pack's rounding limits, non-finite ones, and
+ * random mixes with good and bad states, stages and IK statuses. */
+static void leg_state_pack_matches_clamp_first(void **state)
+{
+    (void)state;
+    static const float ends[] = {3.1416f, 3.14165f, 3.14155f, 3.1417f,  0.0f,
+                                 1.0f,    1e9f,     FLT_MAX,  INFINITY, NAN};
+    float vals[2u * (sizeof ends / sizeof ends[0]) * 129u];
+    unsigned nv = 0;
+    for (unsigned i = 0; i < sizeof ends / sizeof ends[0]; i++) {
+        for (int d = -64; d <= 64; d++) {
+            if (d != 0 && !isfinite(ends[i])) {
+                continue;
+            }
+            float v = ends[i];
+            for (int k = 0; k < (d < 0 ? -d : d); k++) {
+                v = nextafterf(v, d < 0 ? -INFINITY : INFINITY);
+            }
+            vals[nv++] = v;
+            vals[nv++] = -v;
+        }
+    }
+    uint32_t x = 1234u;
+    unsigned n = 0;
+    unsigned refused = 0;
+    unsigned clamped = 0;
+    for (unsigned i = 0; i < 3u * nv + 40000u / (unsigned)LEG_TEST_SCALE; i++) {
+        proto_leg_state_t m = {0};
+        m.state = 3u;
+        if (i < 3u * nv) { /* each value in each joint, the others in range */
+            m.joint[0] = 0.1f;
+            m.joint[1] = -0.7f;
+            m.joint[2] = 1.4f;
+            m.joint[i % 3u] = vals[i / 3u];
+        } else {
+            for (unsigned j = 0; j < PROTO_JOINTS; j++) {
+                m.joint[j] = vals[lcg(&x) % nv];
+            }
+            m.state = (uint8_t)((lcg(&x) >> 28) % 8u);
+            m.stage = (uint8_t)((lcg(&x) >> 28) % 3u);
+            m.ik_status = (uint8_t)((lcg(&x) >> 28) % 7u);
+            m.flags = (uint8_t)(lcg(&x) >> 24);
+        }
+        proto_frame_t a;
+        proto_frame_t b;
+        memset(&a, 0xA5, sizeof a);
+        memset(&b, 0xA5, sizeof b);
+        bool want = ref_pack_leg_state(3u, m, &a);
+        proto_leg_state_t mm = m;
+        bool got = node_telemetry_pack_leg_state(3u, &mm, &b);
+        if (got != want || (want && memcmp(&a, &b, sizeof a) != 0)) {
+            fail_msg("LEG_STATE of (%g, %g, %g, %u, %u, %u): %d against the clamp-first form's %d",
+                     (double)m.joint[0], (double)m.joint[1], (double)m.joint[2], (unsigned)m.state,
+                     (unsigned)m.stage, (unsigned)m.ik_status, got, want);
+        }
+        refused += !want;
+        for (unsigned j = 0; j < PROTO_JOINTS; j++) {
+            if (want && bits_of(mm.joint[j]) != bits_of(m.joint[j])) {
+                clamped++;
+                break;
+            }
+        }
+        n++;
+    }
+    assert_true(refused > 0u && clamped > n / 8u);
+    print_message("node_telemetry_pack_leg_state: %u LEG_STATE frames as the clamp-first form (%u "
+                  "clamped, %u refused)\n",
+                  n, clamped, refused);
+}
+
 /* A GAIT_CLOCK frame with the raw phase and rate, as the master sends them. */
 static proto_status_t unpack_clock_raw(uint32_t phase_raw, uint32_t rate_raw, proto_gait_clock_t *m)
 {
@@ -1429,6 +1511,7 @@ int main(void)
         cmocka_unit_test(clock_sample_range_matches),
         cmocka_unit_test(clock_unpack_in_tracker_range),
         cmocka_unit_test(foot_pack_matches_clamp_first),
+        cmocka_unit_test(leg_state_pack_matches_clamp_first),
         cmocka_unit_test(traj_command_cache_matches),
         cmocka_unit_test(traj_step_matches_update),
         cmocka_unit_test(traj_output_is_finite_form),

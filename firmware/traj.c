@@ -219,10 +219,28 @@ static LM_HOT void traj_copy_out_updated(const traj_leg_t *st, float foot_out[3]
 static void traj_transfer_point(traj_leg_t *st, const traj_leg_config_t *cfg, float tau,
                                 float transfer_s, float support_s)
 {
-    float p1[2] = {0.0f, 0.0f};
-    float v1[2];
-    traj_landing_point(cfg, &st->cmd, support_s, p1);
-    traj_ground_velocity(&st->cmd, p1, v1);
+    /* The landing point and the ground's velocity there depend on the command, the support
+     * time and the neutral foothold alone: on the same bits as in the last transfer tick (most
+     * of a transfer's ticks, between clock samples) they are what it computed
+     * (tests/target/test_fast_paths). */
+    uint32_t sb;
+    uint32_t nb[2];
+    memcpy(&sb, &support_s, sizeof sb);
+    memcpy(nb, cfg->neutral, sizeof nb);
+    if (!(st->land_valid && sb == st->land_support_bits && nb[0] == st->land_neutral_bits[0] &&
+          nb[1] == st->land_neutral_bits[1])) {
+        float p[2] = {0.0f, 0.0f};
+        traj_landing_point(cfg, &st->cmd, support_s, p);
+        st->land[0] = p[0];
+        st->land[1] = p[1];
+        traj_ground_velocity(&st->cmd, p, st->land_vel);
+        st->land_support_bits = sb;
+        st->land_neutral_bits[0] = nb[0];
+        st->land_neutral_bits[1] = nb[1];
+        st->land_valid = true;
+    }
+    const float *p1 = st->land;
+    const float *v1 = st->land_vel;
     float t2 = tau * tau;
     float t3 = t2 * tau;
     float h00 = 2.0f * t3 - 3.0f * t2 + 1.0f;
@@ -235,8 +253,6 @@ static void traj_transfer_point(traj_leg_t *st, const traj_leg_config_t *cfg, fl
         st->foot[i] = h00 * st->lift[i] + h10 * transfer_s * st->lift_vel[i] + h01 * p1[i] +
                       h11 * transfer_s * v1[i];
     }
-    st->land[0] = p1[0];
-    st->land[1] = p1[1];
     st->land_left_s = (1.0f - tau) * transfer_s;
     /* Height above the ground as it is now, not as it was at lift-off: while the body height
      * ramps the ground moves in the body frame, and the foot must meet it at rest. */
@@ -270,6 +286,7 @@ static LM_HOT traj_status_t traj_take_cmd(traj_leg_t *st, const traj_leg_config_
             return TRAJ_ERR_COMMAND;
         }
         st->cmd = *cmd;
+        st->land_valid = false; /* computed from the command that was */
     }
     return TRAJ_OK;
 }

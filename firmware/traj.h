@@ -51,10 +51,16 @@ typedef struct {
 
 /* Per-leg state: about 70 bytes. */
 typedef struct {
-    float foot[3];      /* current foot target, body frame */
-    float lift[3];      /* foot at lift-off (start of the current transfer) */
-    float lift_vel[2];  /* body-frame foot velocity at lift-off, m/s */
-    float land[2];      /* landing point the transfer aimed at in its last tick */
+    float foot[3];     /* current foot target, body frame */
+    float lift[3];     /* foot at lift-off (start of the current transfer) */
+    float lift_vel[2]; /* body-frame foot velocity at lift-off, m/s */
+    float land[2];     /* landing point the transfer aimed at in its last tick */
+    float land_vel[2]; /* the ground's velocity there, that tick */
+    /* What land and land_vel were computed from (with cmd): a transfer tick on the same bits
+     * takes them as they are. land_valid false: the command changed since, or none yet. */
+    uint32_t land_support_bits;
+    uint32_t land_neutral_bits[2];
+    bool land_valid;
     float land_left_s;  /* transfer time still to go after its last tick, s */
     float step_height;  /* latched at lift-off */
     float height;       /* rate-limited body height in use */

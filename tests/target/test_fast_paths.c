@@ -27,6 +27,8 @@
  *     status of a check every tick;
  *   - traj_step, traj_update without its configuration and timing checks, against
  *     traj_update on gait_leg_timing's timings (which always pass the check);
+ *   - the transfer's landing point kept while its inputs keep their bits, against computing
+ *     it in every tick;
  *   - leg_ik_solve_sealed, which takes the caller's word for the seal, against leg_ik_solve
  *     (status and angles bit for bit) on sealed geometries over a grid of goals, out of reach
  *     and non-finite ones included;
@@ -1238,6 +1240,74 @@ static void traj_step_matches_update(void **state)
                   checked, n, refused);
 }
 
+/* The transfer's landing point and ground velocity, kept while the command, support time and
+ * neutral foothold keep their bits: against the same steps with them computed in every tick
+ * (the cache emptied before each), the same status, foot bits and state bytes, over walks
+ * whose rate moves every few ticks (the tracker's samples), whose command ramps, changes and is
+ * refused, and whose neutral foothold is rewritten now and then (a parameter write). */
+static void traj_landing_cache_matches(void **state)
+{
+    (void)state;
+    uint32_t x = 4242u;
+    unsigned n = 0;
+    unsigned transfer = 0;
+    unsigned kept = 0;
+    for (unsigned run = 0; run < 40u; run++) {
+        traj_leg_config_t cfg = {{0.12f, (run & 1u) ? -0.2f : 0.2f}, 0.1f};
+        gait_leg_t leg = {(float)(lcg(&x) % 97u) / 97.0f, 0.5f + (float)(lcg(&x) % 40u) * 0.01f};
+        traj_cmd_t c = {0.1f, -0.05f, 0.2f, 0.28f, 0.05f};
+        traj_leg_t a;
+        traj_leg_t b;
+        memset(&a, 0, sizeof a);
+        memset(&b, 0, sizeof b);
+        float phase = 0.0f;
+        float rate = 1.0f;
+        for (unsigned t = 0; t < 6000u / (unsigned)LEG_TEST_SCALE + 300u; t++) {
+            uint32_t r = lcg(&x) >> 24;
+            if (r < 26u) { /* a sample: the rate (and so the period) moves */
+                rate = 0.5f + (float)(lcg(&x) % 2000u) * 1e-3f;
+            } else if (r < 30u) {
+                c.vx += 1e-3f; /* a ramp step */
+            } else if (r < 31u) {
+                c.yaw_rate = (lcg(&x) >> 31) != 0u ? 0.0f : -0.3f;
+            } else if (r < 32u) {
+                c.step_height = (lcg(&x) >> 31) != 0u ? NAN : 0.04f; /* refused, then taken */
+            } else if (r < 33u) {
+                cfg.neutral[lcg(&x) >> 31] += (lcg(&x) >> 31) != 0u ? 0.01f : -0.01f;
+            } else if (r < 34u) {
+                leg.duty = 0.5f + (float)(lcg(&x) % 40u) * 0.01f;
+            }
+            float dt = (lcg(&x) >> 28) == 0u ? 0.004f : 0.001f;
+            phase = lm_wrap01(phase + rate * dt);
+            gait_timing_t tm;
+            gait_leg_timing(leg, phase, &tm);
+            bool was_valid = a.land_valid;
+            uint32_t was_bits = a.land_support_bits;
+            b.land_valid = false; /* computed afresh: the form before the cache */
+            float fa[3];
+            float fb[3];
+            traj_status_t sa = traj_step(&a, &cfg, &tm, &c, 1.0f / rate, dt, fa);
+            traj_status_t sb = traj_step(&b, &cfg, &tm, &c, 1.0f / rate, dt, fb);
+            bool va = a.land_valid;
+            b.land_valid = va;
+            if (sa != sb || memcmp(fa, fb, sizeof fa) != 0 || memcmp(&a, &b, sizeof a) != 0) {
+                fail_msg("run %u tick %u: with the cache %d, computed %d, foot %.9g/%.9g %.9g/%.9g",
+                         run, t, (int)sa, (int)sb, (double)fa[0], (double)fb[0], (double)fa[1],
+                         (double)fb[1]);
+            }
+            if (tm.stage == GAIT_STAGE_TRANSFER && !a.hold) {
+                transfer++;
+                kept += was_valid && was_bits == a.land_support_bits;
+            }
+            n++;
+        }
+    }
+    assert_true(transfer > n / 5u && kept > transfer / 2u && kept < transfer);
+    print_message("traj landing cache: %u steps (%u transfer ticks, %u of them on the kept "
+                  "landing point), identical to computing it every tick\n",
+                  n, transfer, kept);
+}
+
 /* The foot an update writes is the state's foot with each non-finite coordinate as 0 (one
  * test for three finite ones at the end of an update): on states whose foot, lift, landing
  * point and height are edge values or any bits (NaN and Inf among them), in both stages,
@@ -1514,6 +1584,7 @@ int main(void)
         cmocka_unit_test(leg_state_pack_matches_clamp_first),
         cmocka_unit_test(traj_command_cache_matches),
         cmocka_unit_test(traj_step_matches_update),
+        cmocka_unit_test(traj_landing_cache_matches),
         cmocka_unit_test(traj_output_is_finite_form),
         cmocka_unit_test(telemetry_pick_matches_search),
         cmocka_unit_test(ik_sealed_matches_solve),

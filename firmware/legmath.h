@@ -33,6 +33,14 @@
 #define LM_FLATTEN
 #endif
 
+/* A condition the tick's path almost always meets: its code then falls through, and the rare
+ * case takes the branch. The results are the same either way. */
+#if defined(__GNUC__)
+#define LM_LIKELY(c) __builtin_expect(!!(c), 1)
+#else
+#define LM_LIKELY(c) (c)
+#endif
+
 /* True when x is neither NaN nor +-Inf. Inline: it sits in every input check of the tick. */
 static inline bool lm_is_finite(float x)
 {
@@ -74,11 +82,10 @@ static inline float lm_wrap01(float x)
  * (tests/target/test_fast_paths). */
 static inline float lm_wrap01_fast(float x)
 {
-    if (x >= 0.0f) {
-        if (x < 1.0f) {
-            return x + 0.0f; /* +0 as in lm_wrap01 */
-        }
-    } else if (x >= -1.0f) {
+    if (LM_LIKELY(x >= 0.0f && x < 1.0f)) {
+        return x + 0.0f; /* +0 as in lm_wrap01 */
+    }
+    if (x < 0.0f && x >= -1.0f) {
         float r = x + 1.0f; /* lm_wrap01's x - (t - 1) with t - 1 = -1: the same rounding */
         return r >= 1.0f ? 0.0f : r;
     }
@@ -89,7 +96,7 @@ static inline float lm_wrap01_fast(float x)
 static inline float lm_wrap_half(float x)
 {
     float y = x + 0.5f;
-    if (y >= 0.0f && y < 1.0f) {
+    if (LM_LIKELY(y >= 0.0f && y < 1.0f)) {
         /* What the general path gives: (y + 0) - 0.5 is y - 0.5, and it stays below 0.5 (y is
          * at most 1 - 2^-24, and from 0.5 up y - 0.5 is exact), so the check never fires. */
         return y - 0.5f;

@@ -73,15 +73,20 @@ static void send_frames(node_t *n, const node_actions_t *a, bool cal_ok, bool co
 {
     node_status_t *st = &n->core.st;
     for (unsigned i = 0; i < a->n_frames; i++) {
-        proto_frame_t f = a->frame[i];
+        const proto_frame_t *f = &a->frame[i];
+        proto_frame_t changed; /* a copy only for a frame whose status changes */
         uint8_t tag = a->tag[i];
         if ((tag & NODE_TAG_AFTER_CAL) != 0u && !cal_ok) {
-            restatus(&f, PROTO_PST_OUT_OF_RANGE, (uint8_t)n->core.cfg.node_id);
+            changed = *f;
+            restatus(&changed, PROTO_PST_OUT_OF_RANGE, (uint8_t)n->core.cfg.node_id);
+            f = &changed;
         } else if ((tag & NODE_TAG_AFTER_SAVE) != 0u && !commit_ok) {
-            restatus(&f, PROTO_PST_STORE_ERROR, (uint8_t)n->core.cfg.node_id);
+            changed = *f;
+            restatus(&changed, PROTO_PST_STORE_ERROR, (uint8_t)n->core.cfg.node_id);
+            f = &changed;
         }
         bool emcy = NODE_TAG_IS_EMCY(tag);
-        if (n->hal.ops->can_send(n->hal.ctx, &f) == HAL_OK) {
+        if (n->hal.ops->can_send(n->hal.ctx, f) == HAL_OK) {
             st->tx_frames++;
             st->emcy_sent += emcy ? 1u : 0u;
         } else {

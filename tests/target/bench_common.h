@@ -50,4 +50,30 @@ static inline uint64_t bench_overhead(void)
     return best;
 }
 
+/* The cost of one bench_now() pair in units, for figures of a single call (a node tick): a
+ * call's cost is its reading minus this. On the target the counter steps every 40
+ * instructions and a pair costs fewer, so the smallest pair reads 0 and would leave every
+ * figure about a pair high; the mean over pairs that fall at every phase of the counter's step
+ * is the pair's cost (tests/target/README.md). On the host, the smallest (noise only adds). */
+static inline uint64_t bench_pair_units(void)
+{
+#ifdef LEG_TARGET
+    uint64_t sum = 0;
+    for (int i = 0; i < 4000; i++) {
+        uint64_t a = bench_now();
+        sum += bench_now() - a;
+    }
+    return (bench_units(sum) + 2000u) / 4000u;
+#else
+    return bench_units(bench_overhead());
+#endif
+}
+
+/* A single call's cost in units: the reading (counts) less the pair's cost (units), at least 0. */
+static inline uint64_t bench_net(uint64_t counts, uint64_t pair_units)
+{
+    uint64_t u = bench_units(counts);
+    return u > pair_units ? u - pair_units : 0u;
+}
+
 #endif

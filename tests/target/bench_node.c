@@ -291,7 +291,7 @@ static void tick_cost(void)
     const char *mode = keyed ? " (authenticated)" : "";
     node_t *n = &bench_node_storage;
     start_node(n);
-    uint64_t overhead = bench_overhead();
+    uint64_t pair = bench_pair_units();
 #ifdef LEG_TARGET
     leg_target_stack_paint();
 #endif
@@ -312,7 +312,7 @@ static void tick_cost(void)
         node_tick(n, t_us);
         uint64_t dt = bench_now() - t0;
         bool sent_any = sent != sent_before;
-        dt = bench_units(dt > overhead ? dt - overhead : 0u);
+        dt = bench_net(dt, pair);
         node_status_t st;
         node_get_status(n, &st);
         window_t *w = NULL;
@@ -418,14 +418,7 @@ static void stage_cost(void **state)
     (void)state;
     node_t *n = &bench_node_storage;
     start_node(n);
-    /* The timer's own cost as these regions see it: the mean of empty regions timed the same
-     * way (the minimum, which the other figures use, would leave each stage a count high). */
-    uint64_t sum = 0;
-    for (int i = 0; i < 400; i++) {
-        uint64_t a = bench_now();
-        sum += bench_now() - a;
-    }
-    uint64_t overhead = (sum + 200u) / 400u;
+    uint64_t pair = bench_pair_units(); /* the timer's own cost, as in the tick's figures */
     window_t w[3] = {{0}, {0}, {0}};
     uint16_t seq = 0;
     static node_event_t ev[NODE_EVENTS_MAX];
@@ -445,7 +438,7 @@ static void stage_cost(void **state)
         uint64_t t3 = bench_now();
         uint64_t d[3] = {t1 - t0, t2 - t1, t3 - t2};
         for (unsigned k = 0; ms >= WARMUP_MS && k < 3u; k++) {
-            add(&w[k], bench_units(d[k] > overhead ? d[k] - overhead : 0u));
+            add(&w[k], bench_net(d[k], pair));
         }
     }
     static const char *const name[3] = {"ingest", "decide", "act"};
@@ -480,7 +473,7 @@ static void busy_cost(void **state)
     (void)state;
     node_t *n = &bench_node_storage;
     start_node(n);
-    uint64_t overhead = bench_overhead();
+    uint64_t pair = bench_pair_units();
     uint16_t seq = 0;
     /* Due times of delayed frames: a clock sample and a MOTION per slot. */
     uint32_t clock_due[8] = {0}, clock_ms[8] = {0};
@@ -526,7 +519,7 @@ static void busy_cost(void **state)
         node_tick(n, t_us);
         uint64_t dt = bench_now() - t0;
         if (ms >= WARMUP_MS + 100u) {
-            uint64_t cost = bench_units(dt > overhead ? dt - overhead : 0u);
+            uint64_t cost = bench_net(dt, pair);
             add(&jit, cost);
             if (frames <= 2u) {
                 worst_two = cost > worst_two ? cost : worst_two;
@@ -571,7 +564,7 @@ static void busy_cost(void **state)
             uint64_t t0 = bench_now();
             node_tick(n, t_us);
             uint64_t dt = bench_now() - t0;
-            add(&full, bench_units(dt > overhead ? dt - overhead : 0u));
+            add(&full, bench_net(dt, pair));
         }
         worst_all = full.worst > worst_all ? full.worst : worst_all;
         print_message("bench_node: node_tick, full ring (32 %s) mean %6lu  worst %6lu %s "

@@ -60,10 +60,8 @@ proto_status_t proto_unpack_estop(const proto_frame_t *f, proto_estop_t *out)
     if (u0 > 3u) {
         return PROTO_E_RANGE;
     }
-    proto_estop_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.reason = (uint8_t)u0;
-    memcpy(out, &tmp, sizeof tmp);
+    _Static_assert(sizeof(proto_estop_t) == 1u, "no padding");
+    out->reason = (uint8_t)u0;
     return PROTO_OK;
 }
 
@@ -171,14 +169,12 @@ proto_status_t proto_unpack_gait_clock(const proto_frame_t *f, proto_gait_clock_
     if (u4 > 1u) {
         return PROTO_E_RANGE;
     }
-    proto_gait_clock_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.phase = (float)u0 * 1.5258789e-05f;
-    tmp.phase_rate = (float)u1 * 0.001f;
-    tmp.seq = (uint16_t)u2;
-    tmp.gait = (uint8_t)u3;
-    tmp.mode = (uint8_t)u4;
-    memcpy(out, &tmp, sizeof tmp);
+    _Static_assert(sizeof(proto_gait_clock_t) == 12u, "no padding");
+    out->phase = (float)u0 * 1.5258789e-05f;
+    out->phase_rate = (float)u1 * 0.001f;
+    out->seq = (uint16_t)u2;
+    out->gait = (uint8_t)u3;
+    out->mode = (uint8_t)u4;
     return PROTO_OK;
 }
 
@@ -310,14 +306,12 @@ proto_status_t proto_unpack_motion(const proto_frame_t *f, proto_motion_t *out)
     uint32_t u3 = (hi >> 16u) & 0xFFu;
     /* step_height: bits 56..63 */
     uint32_t u4 = hi >> 24u;
-    proto_motion_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.vx = (float)r0 * 0.001f;
-    tmp.vy = (float)r1 * 0.001f;
-    tmp.yaw_rate = (float)r2 * 0.001f;
-    tmp.body_height = (float)u3 * 0.005f;
-    tmp.step_height = (float)u4 * 0.002f;
-    memcpy(out, &tmp, sizeof tmp);
+    _Static_assert(sizeof(proto_motion_t) == 20u, "no padding");
+    out->vx = (float)r0 * 0.001f;
+    out->vy = (float)r1 * 0.001f;
+    out->yaw_rate = (float)r2 * 0.001f;
+    out->body_height = (float)u3 * 0.005f;
+    out->step_height = (float)u4 * 0.002f;
     return PROTO_OK;
 }
 
@@ -372,10 +366,8 @@ proto_status_t proto_unpack_node_cmd(const proto_frame_t *f, proto_node_cmd_t *o
     if (u0 < 1u || u0 > 4u) {
         return PROTO_E_RANGE;
     }
-    proto_node_cmd_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.command = (uint8_t)u0;
-    memcpy(out, &tmp, sizeof tmp);
+    _Static_assert(sizeof(proto_node_cmd_t) == 1u, "no padding");
+    out->command = (uint8_t)u0;
     return PROTO_OK;
 }
 
@@ -467,15 +459,13 @@ proto_status_t proto_unpack_auth(const proto_frame_t *f, proto_auth_t *out)
     uint32_t u4 = ((lo >> 24u) | (hi << 8u)) & 0xFFFFFFFFu;
     /* mac_hi: bits 56..63 */
     uint32_t u5 = hi >> 24u;
-    proto_auth_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.kind = (uint8_t)u0;
-    tmp.slot = (uint8_t)u1;
-    tmp.key_id = (uint8_t)u2;
-    tmp.fv = (uint16_t)u3;
-    tmp.mac_lo = u4;
-    tmp.mac_hi = (uint8_t)u5;
-    memcpy(out, &tmp, sizeof tmp);
+    memset(out, 0, sizeof *out);
+    out->kind = (uint8_t)u0;
+    out->slot = (uint8_t)u1;
+    out->key_id = (uint8_t)u2;
+    out->fv = (uint16_t)u3;
+    out->mac_lo = u4;
+    out->mac_hi = (uint8_t)u5;
     return PROTO_OK;
 }
 
@@ -565,14 +555,12 @@ proto_status_t proto_unpack_emcy(const proto_frame_t *f, proto_emcy_t *out)
     }
     /* detail: bits 40..47 */
     uint32_t u4 = hi >> 8u;
-    proto_emcy_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.code = (uint16_t)u0;
-    tmp.action = (uint8_t)u1;
-    tmp.error_reg = (uint8_t)u2;
-    tmp.state = (uint8_t)u3;
-    tmp.detail = (uint8_t)u4;
-    memcpy(out, &tmp, sizeof tmp);
+    _Static_assert(sizeof(proto_emcy_t) == 6u, "no padding");
+    out->code = (uint16_t)u0;
+    out->action = (uint8_t)u1;
+    out->error_reg = (uint8_t)u2;
+    out->state = (uint8_t)u3;
+    out->detail = (uint8_t)u4;
     return PROTO_OK;
 }
 
@@ -716,16 +704,14 @@ proto_status_t proto_unpack_leg_state(const proto_frame_t *f, proto_leg_state_t 
     }
     /* flags: bits 56..63 */
     uint32_t u6 = hi >> 24u;
-    proto_leg_state_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.joint[0] = (float)r0 * 0.0001f;
-    tmp.joint[1] = (float)r1 * 0.0001f;
-    tmp.joint[2] = (float)r2 * 0.0001f;
-    tmp.state = (uint8_t)u3;
-    tmp.stage = (uint8_t)u4;
-    tmp.ik_status = (uint8_t)u5;
-    tmp.flags = (uint8_t)u6;
-    memcpy(out, &tmp, sizeof tmp);
+    _Static_assert(sizeof(proto_leg_state_t) == 16u, "no padding");
+    out->joint[0] = (float)r0 * 0.0001f;
+    out->joint[1] = (float)r1 * 0.0001f;
+    out->joint[2] = (float)r2 * 0.0001f;
+    out->state = (uint8_t)u3;
+    out->stage = (uint8_t)u4;
+    out->ik_status = (uint8_t)u5;
+    out->flags = (uint8_t)u6;
     return PROTO_OK;
 }
 
@@ -849,14 +835,12 @@ proto_status_t proto_unpack_foot(const proto_frame_t *f, proto_foot_t *out)
     }
     /* step_phase: bits 56..63 */
     uint32_t u4 = hi >> 24u;
-    proto_foot_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.x = (float)r0 * 0.0001f;
-    tmp.y = (float)r1 * 0.0001f;
-    tmp.z = (float)r2 * 0.0001f;
-    tmp.stage = (uint8_t)u3;
-    tmp.step_phase = (float)u4 * 0.00390625f;
-    memcpy(out, &tmp, sizeof tmp);
+    memset(out, 0, sizeof *out);
+    out->x = (float)r0 * 0.0001f;
+    out->y = (float)r1 * 0.0001f;
+    out->z = (float)r2 * 0.0001f;
+    out->stage = (uint8_t)u3;
+    out->step_phase = (float)u4 * 0.00390625f;
     return PROTO_OK;
 }
 
@@ -948,14 +932,12 @@ proto_status_t proto_unpack_param_req(const proto_frame_t *f, proto_param_req_t 
     uint32_t u3 = lo >> 16u;
     /* value: bits 32..63 */
     uint32_t u4 = hi;
-    proto_param_req_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.op = (uint8_t)u0;
-    tmp.type = (uint8_t)u1;
-    tmp.seq = (uint8_t)u2;
-    tmp.index = (uint16_t)u3;
-    tmp.value.u32 = u4;
-    memcpy(out, &tmp, sizeof tmp);
+    memset(out, 0, sizeof *out);
+    out->op = (uint8_t)u0;
+    out->type = (uint8_t)u1;
+    out->seq = (uint8_t)u2;
+    out->index = (uint16_t)u3;
+    out->value.u32 = u4;
     return PROTO_OK;
 }
 
@@ -1055,15 +1037,13 @@ proto_status_t proto_unpack_param_resp(const proto_frame_t *f, proto_param_resp_
     uint32_t u4 = lo >> 16u;
     /* value: bits 32..63 */
     uint32_t u5 = hi;
-    proto_param_resp_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.op = (uint8_t)u0;
-    tmp.type = (uint8_t)u1;
-    tmp.status = (uint8_t)u2;
-    tmp.seq = (uint8_t)u3;
-    tmp.index = (uint16_t)u4;
-    tmp.value.u32 = u5;
-    memcpy(out, &tmp, sizeof tmp);
+    memset(out, 0, sizeof *out);
+    out->op = (uint8_t)u0;
+    out->type = (uint8_t)u1;
+    out->status = (uint8_t)u2;
+    out->seq = (uint8_t)u3;
+    out->index = (uint16_t)u4;
+    out->value.u32 = u5;
     return PROTO_OK;
 }
 
@@ -1143,13 +1123,11 @@ proto_status_t proto_unpack_chal(const proto_frame_t *f, proto_chal_t *out)
     uint32_t u2 = ((lo >> 8u) | (hi << 24u)) & 0xFFFFFFFFu;
     /* nonce_hi: bits 40..47 */
     uint32_t u3 = hi >> 8u;
-    proto_chal_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.slot = (uint8_t)u0;
-    tmp.key_id = (uint8_t)u1;
-    tmp.nonce_lo = u2;
-    tmp.nonce_hi = (uint8_t)u3;
-    memcpy(out, &tmp, sizeof tmp);
+    memset(out, 0, sizeof *out);
+    out->slot = (uint8_t)u0;
+    out->key_id = (uint8_t)u1;
+    out->nonce_lo = u2;
+    out->nonce_hi = (uint8_t)u3;
     return PROTO_OK;
 }
 
@@ -1224,12 +1202,10 @@ proto_status_t proto_unpack_sync(const proto_frame_t *f, proto_sync_t *out)
     uint32_t u1 = ((lo >> 8u) | (hi << 24u)) & 0xFFFFFFFFu;
     /* next_hi: bits 40..47 */
     uint32_t u2 = hi >> 8u;
-    proto_sync_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.slot = (uint8_t)u0;
-    tmp.next_lo = u1;
-    tmp.next_hi = (uint8_t)u2;
-    memcpy(out, &tmp, sizeof tmp);
+    memset(out, 0, sizeof *out);
+    out->slot = (uint8_t)u0;
+    out->next_lo = u1;
+    out->next_hi = (uint8_t)u2;
     return PROTO_OK;
 }
 
@@ -1372,16 +1348,14 @@ proto_status_t proto_unpack_joint(const proto_frame_t *f, proto_joint_t *out)
     uint32_t u5 = (hi >> 22u) & 0x1u;
     /* track_err: bits 56..63 */
     uint32_t u6 = hi >> 24u;
-    proto_joint_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.joint[0] = (float)r0 * 0.0001f;
-    tmp.joint[1] = (float)r1 * 0.0001f;
-    tmp.joint[2] = (float)r2 * 0.0001f;
-    tmp.valid = (uint8_t)u3;
-    tmp.fault = (uint8_t)u4;
-    tmp.lagging = (uint8_t)u5;
-    tmp.track_err = (float)u6 * 0.002f;
-    memcpy(out, &tmp, sizeof tmp);
+    memset(out, 0, sizeof *out);
+    out->joint[0] = (float)r0 * 0.0001f;
+    out->joint[1] = (float)r1 * 0.0001f;
+    out->joint[2] = (float)r2 * 0.0001f;
+    out->valid = (uint8_t)u3;
+    out->fault = (uint8_t)u4;
+    out->lagging = (uint8_t)u5;
+    out->track_err = (float)u6 * 0.002f;
     return PROTO_OK;
 }
 
@@ -1477,16 +1451,14 @@ proto_status_t proto_unpack_diag(const proto_frame_t *f, proto_diag_t *out)
     uint32_t u5 = (hi >> 8u) & 0xFFFFu;
     /* seq: bits 56..63 */
     uint32_t u6 = hi >> 24u;
-    proto_diag_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.can_state = (uint8_t)u0;
-    tmp.tec = (uint8_t)u1;
-    tmp.rec = (uint8_t)u2;
-    tmp.bus_offs = (uint8_t)u3;
-    tmp.link_downs = (uint8_t)u4;
-    tmp.tx_dropped = (uint16_t)u5;
-    tmp.seq = (uint8_t)u6;
-    memcpy(out, &tmp, sizeof tmp);
+    memset(out, 0, sizeof *out);
+    out->can_state = (uint8_t)u0;
+    out->tec = (uint8_t)u1;
+    out->rec = (uint8_t)u2;
+    out->bus_offs = (uint8_t)u3;
+    out->link_downs = (uint8_t)u4;
+    out->tx_dropped = (uint16_t)u5;
+    out->seq = (uint8_t)u6;
     return PROTO_OK;
 }
 
@@ -1588,16 +1560,14 @@ proto_status_t proto_unpack_heartbeat(const proto_frame_t *f, proto_heartbeat_t 
     uint32_t u5 = (hi >> 16u) & 0xFFu;
     /* seq: bits 56..63 */
     uint32_t u6 = hi >> 24u;
-    proto_heartbeat_t tmp;
-    memset(&tmp, 0, sizeof tmp);
-    tmp.state = (uint8_t)u0;
-    tmp.auth = (uint8_t)u1;
-    tmp.error_reg = (uint8_t)u2;
-    tmp.rx_ok = (uint16_t)u3;
-    tmp.rx_bad = (uint16_t)u4;
-    tmp.clock_timeouts = (uint8_t)u5;
-    tmp.seq = (uint8_t)u6;
-    memcpy(out, &tmp, sizeof tmp);
+    memset(out, 0, sizeof *out);
+    out->state = (uint8_t)u0;
+    out->auth = (uint8_t)u1;
+    out->error_reg = (uint8_t)u2;
+    out->rx_ok = (uint16_t)u3;
+    out->rx_bad = (uint16_t)u4;
+    out->clock_timeouts = (uint8_t)u5;
+    out->seq = (uint8_t)u6;
     return PROTO_OK;
 }
 

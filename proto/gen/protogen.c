@@ -881,9 +881,9 @@ static void c_unpack_store(FILE *o, const proto_signal_desc_t *s, unsigned k)
 {
     if (s->ctype != PROTO_CT_F32) {
         if (s->ctype == PROTO_CT_U32) {
-            fprintf(o, "    tmp.%s = u%u;\n", s->field, k);
+            fprintf(o, "    out->%s = u%u;\n", s->field, k);
         } else {
-            fprintf(o, "    tmp.%s = (%s)u%u;\n", s->field, c_field_type(s->ctype), k);
+            fprintf(o, "    out->%s = (%s)u%u;\n", s->field, c_field_type(s->ctype), k);
         }
         return;
     }
@@ -895,8 +895,45 @@ static void c_unpack_store(FILE *o, const proto_signal_desc_t *s, unsigned k)
         c_float(t, sizeof t, s->offset);
         (void)snprintf(off, sizeof off, " + %s", t);
     }
-    fprintf(o, "    tmp.%s = (float)%c%u * %s%s;\n", s->field, s->is_signed ? 'r' : 'u', k, sc,
+    fprintf(o, "    out->%s = (float)%c%u * %s%s;\n", s->field, s->is_signed ? 'r' : 'u', k, sc,
             off);
+}
+
+/* Bytes of a struct field of this type. */
+static unsigned c_type_size(proto_ctype_t t)
+{
+    switch (t) {
+    case PROTO_CT_U8:
+        return 1u;
+    case PROTO_CT_U16:
+        return 2u;
+    case PROTO_CT_U32:
+    case PROTO_CT_F32:
+        break;
+    }
+    return 4u;
+}
+
+/* True when the signals' fields cover every byte of the message struct (no padding, no field
+ * the table leaves out): the unpack then stores the fields alone, and nothing else of *out
+ * is left as it was. */
+static bool c_fields_cover(const proto_msg_desc_t *d)
+{
+    uint64_t covered = 0u; /* one bit per byte */
+    if (d->struct_size == 0u || d->struct_size > 64u) {
+        return false; /* none is that large; the copy through the stack then stays */
+    }
+    for (uint8_t k = 0; k < d->signal_count; k++) {
+        const proto_signal_desc_t *s = &d->signals[k];
+        for (unsigned b = 0; b < c_type_size(s->ctype); b++) {
+            unsigned at = (unsigned)s->field_offset + b;
+            if (at < d->struct_size) {
+                covered |= (uint64_t)1u << at;
+            }
+        }
+    }
+    uint64_t all = d->struct_size == 64u ? ~(uint64_t)0u : ((uint64_t)1u << d->struct_size) - 1u;
+    return covered == all;
 }
 
 static void c_fc_name(char *buf, size_t size, const proto_msg_desc_t *d)
@@ -1016,11 +1053,20 @@ static void c_unpack(FILE *o, const proto_msg_desc_t *d)
     for (uint8_t k = 0; k < d->signal_count; k++) {
         c_unpack_signal(o, &d->signals[k], k, d->dlc);
     }
-    fprintf(o, "    %s tmp;\n    memset(&tmp, 0, sizeof tmp);\n", d->c_type);
+    /* Every check is above: *out is written only for a frame that unpacks. Its bytes come out
+     * as the table engine's (padding zeroed), without a copy through the stack where the
+     * fields cover the struct (its size checked where the code is compiled). */
+    if (c_fields_cover(d)) {
+        fprintf(o,
+                "    _Static_assert(sizeof(%s) == %uu, \"no padding\");\n", d->c_type,
+                (unsigned)d->struct_size);
+    } else {
+        fputs("    memset(out, 0, sizeof *out);\n", o);
+    }
     for (uint8_t k = 0; k < d->signal_count; k++) {
         c_unpack_store(o, &d->signals[k], k);
     }
-    fputs("    memcpy(out, &tmp, sizeof tmp);\n    return PROTO_OK;\n}\n", o);
+    fputs("    return PROTO_OK;\n}\n", o);
 }
 
 static int write_c(FILE *o)

@@ -1057,8 +1057,7 @@ static void c_unpack(FILE *o, const proto_msg_desc_t *d)
      * as the table engine's (padding zeroed), without a copy through the stack where the
      * fields cover the struct (its size checked where the code is compiled). */
     if (c_fields_cover(d)) {
-        fprintf(o,
-                "    _Static_assert(sizeof(%s) == %uu, \"no padding\");\n", d->c_type,
+        fprintf(o, "    _Static_assert(sizeof(%s) == %uu, \"no padding\");\n", d->c_type,
                 (unsigned)d->struct_size);
     } else {
         fputs("    memset(out, 0, sizeof *out);\n", o);

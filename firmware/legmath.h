@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stdint.h>
+#include <string.h>
 
 /* On a function the tick calls rarely (a command, a state change, a gait change): kept out of
  * line, so that inlined into the tick it does not cost the steady path registers and spills
@@ -76,16 +77,26 @@ static inline float lm_wrap01(float x)
     return r >= 1.0f ? 0.0f : r + 0.0f;
 }
 
+/* The bits of x. */
+static inline uint32_t lm_bits(float x)
+{
+    uint32_t b;
+    memcpy(&b, &x, sizeof b);
+    return b;
+}
+
 /* lm_wrap01, bit for bit, in fewer instructions for x in [-1, 1), where the tick's phases and
- * their differences lie: the floor there is 0 or -1, known without the integer conversion.
- * About 30 bytes more per use than lm_wrap01, so for the tick's path only
+ * their differences lie: the floor there is 0 or -1, known without the integer conversion, and
+ * [+0, 1) is one unsigned comparison of the bits (below those of 1.0; -0, NaN and every
+ * negative are above). About 30 bytes more per use than lm_wrap01, so for the tick's path only
  * (tests/target/test_fast_paths). */
 static inline float lm_wrap01_fast(float x)
 {
-    if (LM_LIKELY(x >= 0.0f && x < 1.0f)) {
-        return x + 0.0f; /* +0 as in lm_wrap01 */
+    uint32_t b = lm_bits(x);
+    if (LM_LIKELY(b < 0x3F800000u)) {
+        return x; /* lm_wrap01 adds +0, which changes nothing but a -0, and -0 is not here */
     }
-    if (x < 0.0f && x >= -1.0f) {
+    if (b > 0x80000000u && b <= 0xBF800000u) { /* [-1, 0), without -0 */
         float r = x + 1.0f; /* lm_wrap01's x - (t - 1) with t - 1 = -1: the same rounding */
         return r >= 1.0f ? 0.0f : r;
     }
@@ -96,7 +107,7 @@ static inline float lm_wrap01_fast(float x)
 static inline float lm_wrap_half(float x)
 {
     float y = x + 0.5f;
-    if (LM_LIKELY(y >= 0.0f && y < 1.0f)) {
+    if (LM_LIKELY(lm_bits(y) < 0x3F800000u)) { /* [+0, 1), as in lm_wrap01_fast */
         /* What the general path gives: (y + 0) - 0.5 is y - 0.5, and it stays below 0.5 (y is
          * at most 1 - 2^-24, and from 0.5 up y - 0.5 is exact), so the check never fires. */
         return y - 0.5f;

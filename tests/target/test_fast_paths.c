@@ -905,6 +905,27 @@ static void clock_sample_range_matches(void **state)
     print_message("gclock_sample: %u samples, %u refused, as the finite-test form\n", n, refused);
 }
 
+/* Each of ends and every float within 64 ulps of it (a non-finite end alone), both signs,
+ * into vals (room for 2 x 129 per end); returns how many. */
+static unsigned near_ends(const float *ends, unsigned n_ends, float *vals)
+{
+    unsigned nv = 0;
+    for (unsigned i = 0; i < n_ends; i++) {
+        for (int d = -64; d <= 64; d++) {
+            if (d != 0 && !isfinite(ends[i])) {
+                continue;
+            }
+            float v = ends[i];
+            for (int k = 0; k < (d < 0 ? -d : d); k++) {
+                v = nextafterf(v, d < 0 ? -INFINITY : INFINITY);
+            }
+            vals[nv++] = v;
+            vals[nv++] = -v;
+        }
+    }
+    return nv;
+}
+
 /* FOOT as node_telemetry packed it: every offset clamped first. */
 static bool ref_pack_foot(uint8_t node, proto_foot_t m, proto_frame_t *f)
 {
@@ -925,20 +946,7 @@ static void foot_pack_matches_clamp_first(void **state)
     static const float ends[] = {3.2767f, 3.2768f, 3.27675f, 3.27685f, 3.2769f, 0.0f,
                                  0.25f,   1e9f,    FLT_MAX,  INFINITY, NAN};
     float vals[2u * (sizeof ends / sizeof ends[0]) * 129u];
-    unsigned nv = 0;
-    for (unsigned i = 0; i < sizeof ends / sizeof ends[0]; i++) {
-        for (int d = -64; d <= 64; d++) {
-            float v = ends[i];
-            for (int k = 0; k < (d < 0 ? -d : d) && isfinite(v); k++) {
-                v = nextafterf(v, d < 0 ? -INFINITY : INFINITY);
-            }
-            if (d != 0 && !isfinite(ends[i])) {
-                continue;
-            }
-            vals[nv++] = v;
-            vals[nv++] = -v;
-        }
-    }
+    unsigned nv = near_ends(ends, sizeof ends / sizeof ends[0], vals);
     static const float phases[] = {0.0f, 0.5f, 0.99609375f, 0.998f, 1.0f, -0.001f, NAN};
     uint32_t x = 99u;
     unsigned n = 0;
@@ -1002,20 +1010,7 @@ static void leg_state_pack_matches_clamp_first(void **state)
     static const float ends[] = {3.1416f, 3.14165f, 3.14155f, 3.1417f,  0.0f,
                                  1.0f,    1e9f,     FLT_MAX,  INFINITY, NAN};
     float vals[2u * (sizeof ends / sizeof ends[0]) * 129u];
-    unsigned nv = 0;
-    for (unsigned i = 0; i < sizeof ends / sizeof ends[0]; i++) {
-        for (int d = -64; d <= 64; d++) {
-            if (d != 0 && !isfinite(ends[i])) {
-                continue;
-            }
-            float v = ends[i];
-            for (int k = 0; k < (d < 0 ? -d : d); k++) {
-                v = nextafterf(v, d < 0 ? -INFINITY : INFINITY);
-            }
-            vals[nv++] = v;
-            vals[nv++] = -v;
-        }
-    }
+    unsigned nv = near_ends(ends, sizeof ends / sizeof ends[0], vals);
     uint32_t x = 1234u;
     unsigned n = 0;
     unsigned refused = 0;

@@ -926,6 +926,33 @@ static unsigned near_ends(const float *ends, unsigned n_ends, float *vals)
     return nv;
 }
 
+/* A pack-first form against its clamp-first form: how many compared, refused, clamped. */
+typedef struct pack_tally {
+    unsigned n;
+    unsigned refused;
+    unsigned clamped;
+} pack_tally_t;
+
+/* Counts one comparison (clamped: the pack-first form changed the message); false when the
+ * two forms differ, in their status or, when both packed, in the frame's bytes. */
+static bool pack_tally(pack_tally_t *t, bool want, bool got, const proto_frame_t *a,
+                       const proto_frame_t *b, bool clamped)
+{
+    t->n++;
+    t->refused += !want;
+    t->clamped += want && clamped;
+    return got == want && (!want || memcmp(a, b, sizeof *a) == 0);
+}
+
+/* Some refused and a fair share clamped (else the values missed the field's ends), then the
+ * figures. */
+static void pack_tally_report(const pack_tally_t *t, const char *fn, const char *msg)
+{
+    assert_true(t->refused > 0u && t->clamped > t->n / 8u);
+    print_message("%s: %u %s frames as the clamp-first form (%u clamped, %u refused)\n", fn, t->n,
+                  msg, t->clamped, t->refused);
+}
+
 /* FOOT as node_telemetry packed it: every offset clamped first. */
 static bool ref_pack_foot(uint8_t node, proto_foot_t m, proto_frame_t *f)
 {
@@ -949,9 +976,7 @@ static void foot_pack_matches_clamp_first(void **state)
     unsigned nv = near_ends(ends, sizeof ends / sizeof ends[0], vals);
     static const float phases[] = {0.0f, 0.5f, 0.99609375f, 0.998f, 1.0f, -0.001f, NAN};
     uint32_t x = 99u;
-    unsigned n = 0;
-    unsigned refused = 0;
-    unsigned clamped = 0;
+    pack_tally_t t = {0u, 0u, 0u};
     for (unsigned i = 0; i < 3u * nv + 40000u / (unsigned)LEG_TEST_SCALE; i++) {
         proto_foot_t m = {0};
         if (i < 3u * nv) { /* each value in each coordinate, the others in range */
@@ -975,20 +1000,15 @@ static void foot_pack_matches_clamp_first(void **state)
         bool want = ref_pack_foot(3u, m, &a);
         proto_foot_t mm = m;
         bool got = node_telemetry_pack_foot(3u, &mm, &b);
-        if (got != want || (want && memcmp(&a, &b, sizeof a) != 0)) {
+        bool changed = bits_of(mm.x) != bits_of(m.x) || bits_of(mm.y) != bits_of(m.y) ||
+                       bits_of(mm.z) != bits_of(m.z);
+        if (!pack_tally(&t, want, got, &a, &b, changed)) {
             fail_msg("FOOT of (%g, %g, %g, %u, %g): %d against the clamp-first form's %d",
                      (double)m.x, (double)m.y, (double)m.z, (unsigned)m.stage, (double)m.step_phase,
                      got, want);
         }
-        refused += !want;
-        clamped += want && (bits_of(mm.x) != bits_of(m.x) || bits_of(mm.y) != bits_of(m.y) ||
-                            bits_of(mm.z) != bits_of(m.z));
-        n++;
     }
-    assert_true(refused > 0u && clamped > n / 8u);
-    print_message("node_telemetry_pack_foot: %u FOOT frames as the clamp-first form (%u clamped, "
-                  "%u refused)\n",
-                  n, clamped, refused);
+    pack_tally_report(&t, "node_telemetry_pack_foot", "FOOT");
 }
 
 /* LEG_STATE as node_telemetry packed it: every angle clamped first. */
@@ -1012,9 +1032,7 @@ static void leg_state_pack_matches_clamp_first(void **state)
     float vals[2u * (sizeof ends / sizeof ends[0]) * 129u];
     unsigned nv = near_ends(ends, sizeof ends / sizeof ends[0], vals);
     uint32_t x = 1234u;
-    unsigned n = 0;
-    unsigned refused = 0;
-    unsigned clamped = 0;
+    pack_tally_t t = {0u, 0u, 0u};
     for (unsigned i = 0; i < 3u * nv + 40000u / (unsigned)LEG_TEST_SCALE; i++) {
         proto_leg_state_t m = {0};
         m.state = 3u;
@@ -1039,24 +1057,17 @@ static void leg_state_pack_matches_clamp_first(void **state)
         bool want = ref_pack_leg_state(3u, m, &a);
         proto_leg_state_t mm = m;
         bool got = node_telemetry_pack_leg_state(3u, &mm, &b);
-        if (got != want || (want && memcmp(&a, &b, sizeof a) != 0)) {
+        bool changed = false;
+        for (unsigned j = 0; j < PROTO_JOINTS; j++) {
+            changed = changed || bits_of(mm.joint[j]) != bits_of(m.joint[j]);
+        }
+        if (!pack_tally(&t, want, got, &a, &b, changed)) {
             fail_msg("LEG_STATE of (%g, %g, %g, %u, %u, %u): %d against the clamp-first form's %d",
                      (double)m.joint[0], (double)m.joint[1], (double)m.joint[2], (unsigned)m.state,
                      (unsigned)m.stage, (unsigned)m.ik_status, got, want);
         }
-        refused += !want;
-        for (unsigned j = 0; j < PROTO_JOINTS; j++) {
-            if (want && bits_of(mm.joint[j]) != bits_of(m.joint[j])) {
-                clamped++;
-                break;
-            }
-        }
-        n++;
     }
-    assert_true(refused > 0u && clamped > n / 8u);
-    print_message("node_telemetry_pack_leg_state: %u LEG_STATE frames as the clamp-first form (%u "
-                  "clamped, %u refused)\n",
-                  n, clamped, refused);
+    pack_tally_report(&t, "node_telemetry_pack_leg_state", "LEG_STATE");
 }
 
 /* A GAIT_CLOCK frame with the raw phase and rate, as the master sends them. */
